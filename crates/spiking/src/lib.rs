@@ -1,0 +1,1 @@
+//! Izhikevich populations and dopamine-modulated STDP: a pure, deterministic spiking-network engine.

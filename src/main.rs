@@ -1,0 +1,4 @@
+//! `snn-nav`: the project's command line.
+fn main() {
+    println!("snn-nav: under construction");
+}
