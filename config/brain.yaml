@@ -1,0 +1,2 @@
+brain:
+  ros__parameters: {}

@@ -1,0 +1,2 @@
+simulator:
+  ros__parameters: {}
