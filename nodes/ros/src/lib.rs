@@ -1,1 +1,22 @@
-//! Shared ROS 2 plumbing for the snn-nav nodes: loopback DDS participants, domain id, names and remapping, QoS profiles.
+//! Shared ROS 2 plumbing for the snn-nav nodes.
+//!
+//! - [`dds`]: DDS participants limited to loopback by default (SPEC section
+//!   7), with an explicit option to widen for a multi-host robot, and
+//!   `ROS_DOMAIN_ID`.
+//! - [`args`]: `--ros-args` parsing (`-r`, `-p`, `--params-file`, `__ns`,
+//!   `__node`), as `ros2 run` passes them.
+//! - [`names`]: ROS 2 name resolution (relative, absolute, `~` private
+//!   names) and remapping.
+//! - [`qos`]: the QoS profiles of the interface contract.
+//! - [`node`]: a node handle that creates publishers and subscriptions by
+//!   their ROS names, resolved and remapped.
+
+pub mod args;
+pub mod dds;
+pub mod names;
+pub mod node;
+pub mod qos;
+
+pub use args::RosArgs;
+pub use dds::{DdsScope, domain_id_from_env};
+pub use node::RosNode;

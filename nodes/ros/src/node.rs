@@ -1,0 +1,145 @@
+//! A ROS 2 node handle that creates publishers and subscriptions by ROS
+//! name, resolved against the node's namespace and remapped.
+
+use ros2_client::{
+    Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, QosProfile,
+    Subscription,
+};
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+use crate::names::{
+    NameError, RemapRule, resolve_remapped, validate_namespace, validate_node_name,
+};
+
+/// Why a node, publisher or subscription could not be created.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeError {
+    /// A name is invalid.
+    #[error(transparent)]
+    Name(#[from] NameError),
+    /// ros2-client refused.
+    #[error("{what}: {message}")]
+    Create {
+        /// What was being created.
+        what: String,
+        /// ros2-client's message.
+        message: String,
+    },
+}
+
+/// A node with its namespace and remap rules.
+pub struct RosNode {
+    node: Node,
+    namespace: String,
+    name: String,
+    remaps: Vec<RemapRule>,
+}
+
+impl RosNode {
+    /// Creates node `name` in `namespace` on `ctx`.
+    pub fn new(
+        ctx: &Context,
+        namespace: &str,
+        name: &str,
+        remaps: Vec<RemapRule>,
+        options: NodeOptions,
+    ) -> Result<Self, NodeError> {
+        validate_namespace(namespace)?;
+        validate_node_name(name)?;
+        let node_name = NodeName::new(namespace, name).map_err(|e| NodeError::Create {
+            what: format!("node name {namespace}/{name}"),
+            message: format!("{e:?}"),
+        })?;
+        let node = ctx
+            .new_node(node_name, options)
+            .map_err(|e| NodeError::Create {
+                what: format!("node {name}"),
+                message: format!("{e:?}"),
+            })?;
+        Ok(Self {
+            node,
+            namespace: namespace.to_owned(),
+            name: name.to_owned(),
+            remaps,
+        })
+    }
+
+    /// The node's namespace.
+    pub fn namespace(&self) -> &str {
+        &self.namespace
+    }
+
+    /// The node's base name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The fully resolved, remapped ROS name of `topic`.
+    pub fn resolve(&self, topic: &str) -> Result<String, NameError> {
+        resolve_remapped(topic, &self.namespace, &self.name, &self.remaps)
+    }
+
+    fn topic(
+        &mut self,
+        topic: &str,
+        type_name: MessageTypeName,
+        qos: &QosProfile,
+    ) -> Result<(String, rustdds::Topic), NodeError> {
+        let resolved = self.resolve(topic)?;
+        let name = Name::parse(&resolved).map_err(|e| NodeError::Create {
+            what: format!("topic name {resolved}"),
+            message: format!("{e:?}"),
+        })?;
+        let t = self
+            .node
+            .create_topic(&name, type_name, qos)
+            .map_err(|e| NodeError::Create {
+                what: format!("topic {resolved}"),
+                message: e.to_string(),
+            })?;
+        Ok((resolved, t))
+    }
+
+    /// A publisher on `topic` (a ROS name, resolved and remapped).
+    pub fn publisher<T: Serialize>(
+        &mut self,
+        topic: &str,
+        type_name: MessageTypeName,
+        qos: QosProfile,
+    ) -> Result<Publisher<T>, NodeError> {
+        let (resolved, t) = self.topic(topic, type_name, &qos)?;
+        self.node
+            .create_publisher(&t, Some(qos))
+            .map_err(|e| NodeError::Create {
+                what: format!("publisher on {resolved}"),
+                message: e.to_string(),
+            })
+    }
+
+    /// A subscription to `topic` (a ROS name, resolved and remapped).
+    pub fn subscription<T: DeserializeOwned + 'static>(
+        &mut self,
+        topic: &str,
+        type_name: MessageTypeName,
+        qos: QosProfile,
+    ) -> Result<Subscription<T>, NodeError> {
+        let (resolved, t) = self.topic(topic, type_name, &qos)?;
+        self.node
+            .create_subscription(&t, Some(qos))
+            .map_err(|e| NodeError::Create {
+                what: format!("subscription to {resolved}"),
+                message: e.to_string(),
+            })
+    }
+
+    /// The underlying ros2-client node.
+    pub fn inner(&self) -> &Node {
+        &self.node
+    }
+
+    /// The underlying ros2-client node, mutably (for its spinner).
+    pub fn inner_mut(&mut self) -> &mut Node {
+        &mut self.node
+    }
+}
