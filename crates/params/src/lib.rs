@@ -137,9 +137,7 @@ impl ParamFile {
         let mut matches: Vec<(u8, &Value, &Value)> = Vec::new();
         for (k, v) in &self.root {
             let Some(key) = k.as_str() else {
-                return Err(self.layout(format!(
-                    "top-level key {k:?} is not a node name"
-                )));
+                return Err(self.layout(format!("top-level key {k:?} is not a node name")));
             };
             let rank = if key == "/**" {
                 Some(0)
@@ -236,6 +234,15 @@ impl Params {
         Self {
             source_name: source_name.to_owned(),
             tree: Mapping::new(),
+        }
+    }
+
+    /// Lays `other` over these parameters: its values win, tables merge.
+    /// Error messages then name both sources.
+    pub fn merge(&mut self, other: Params) {
+        merge_into(&mut self.tree, other.tree);
+        if other.source_name != self.source_name {
+            self.source_name = format!("{} + {}", self.source_name, other.source_name);
         }
     }
 
@@ -434,9 +441,19 @@ simulator:
     #[test]
     fn merges_wildcard_bare_and_qualified_keys() {
         let f = ParamFile::parse(FILE, "test.yaml").unwrap();
-        let sim: Sim = f.node_params("/", "simulator").unwrap().deserialize().unwrap();
+        let sim: Sim = f
+            .node_params("/", "simulator")
+            .unwrap()
+            .deserialize()
+            .unwrap();
         assert_eq!(sim.time_mode, "realtime");
-        assert_eq!(sim.robot, Robot { wheel_radius: 0.033, axle_length: 0.16 });
+        assert_eq!(
+            sim.robot,
+            Robot {
+                wheel_radius: 0.033,
+                axle_length: 0.16
+            }
+        );
         let sim2: Sim = f
             .node_params("/robot2", "simulator")
             .unwrap()
@@ -482,7 +499,10 @@ simulator:
         let sim: Sim = p.deserialize().unwrap();
         assert_eq!(sim.robot.wheel_radius, 0.05);
         assert_eq!(sim.time_mode, "lockstep");
-        let e = p.apply_override("robot.wheel_radus:=1").unwrap_err().to_string();
+        let e = p
+            .apply_override("robot.wheel_radus:=1")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("unknown parameter `robot.wheel_radus`"), "{e}");
         assert!(p.apply_override("robot:=3").is_err());
         assert!(p.apply_override("no_equals").is_err());
@@ -490,7 +510,9 @@ simulator:
 
     #[test]
     fn malformed_yaml_and_missing_node_are_clear() {
-        let e = ParamFile::parse("a: [1, 2", "x.yaml").unwrap_err().to_string();
+        let e = ParamFile::parse("a: [1, 2", "x.yaml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("x.yaml: not valid YAML"), "{e}");
         let f = ParamFile::parse("brain:\n  ros__parameters: {}\n", "x.yaml").unwrap();
         let e = f.node_params("/", "simulator").unwrap_err().to_string();

@@ -13,10 +13,14 @@
 
 pub mod args;
 pub mod dds;
+pub mod logging;
 pub mod names;
 pub mod node;
 pub mod qos;
+pub mod signals;
+pub mod throttle;
 
 pub use args::RosArgs;
 pub use dds::{DdsScope, domain_id_from_env};
 pub use node::RosNode;
+pub use throttle::WarnThrottle;

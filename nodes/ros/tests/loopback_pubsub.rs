@@ -16,8 +16,7 @@ fn loopback_participants_exchange_data() {
     let ty = || MessageTypeName::new("std_msgs", "String");
     let mut talker = RosNode::new(&ctx_a, "/robot1", "talker", vec![], NodeOptions::new()).unwrap();
     let rules = vec![RemapRule::parse("heard:=/robot1/chatter").unwrap()];
-    let mut listener =
-        RosNode::new(&ctx_b, "/", "listener", rules, NodeOptions::new()).unwrap();
+    let mut listener = RosNode::new(&ctx_b, "/", "listener", rules, NodeOptions::new()).unwrap();
     assert_eq!(talker.resolve("chatter").unwrap(), "/robot1/chatter");
     assert_eq!(listener.resolve("heard").unwrap(), "/robot1/chatter");
 

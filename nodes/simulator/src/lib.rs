@@ -1,1 +1,14 @@
-//! The simulator node: publishes the world's sensors, odometry, clock, episodes and reward over ROS 2; takes wheel commands.
+//! The simulator node: publishes the world's sensors, odometry, clock,
+//! episodes and reward over ROS 2, and takes wheel commands.
+//!
+//! A thin adapter: the world and the episode sequence are the pure
+//! `snn-nav-world` and `snn-nav-session` crates; this crate only turns
+//! frames into topics and topics into commands. See [`node`] for the topic
+//! table and [`params`] for the parameters (`config/simulator.yaml`).
+
+pub mod convert;
+pub mod node;
+pub mod params;
+
+pub use node::{Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorSummary};
+pub use params::{SimulatorParams, TimeMode};

@@ -1,0 +1,399 @@
+//! Reward and punishment rules, judged once per control period.
+//!
+//! The paper's rule (Algorithm 1, section 3.2 step 4): when the target error
+//! falls below a threshold the robot is rewarded (+1); when the obstacle
+//! distance falls below a threshold (a collision) it is punished (−1). The
+//! paper also names distance and angle to the target and distance to the
+//! nearest obstacle as criteria, so two optional shaping terms exist, both
+//! off when their gain is 0:
+//!
+//! - **approach punishment**: while the robot's clearance to the nearest
+//!   obstacle or wall is below `near_obstacle.distance`, every metre it gets
+//!   closer costs `near_obstacle.gain` (moving away costs nothing), so the
+//!   motor pattern that steered toward the obstacle is the one punished;
+//! - **heading reward**: every radian by which the target's bearing gets
+//!   closer to straight ahead earns `heading_gain` (and turning away costs
+//!   as much), while the target is within `heading_range` of the robot.
+//!
+//! Two front ends judge the same rule: [`GroundTruthJudge`] from the world's
+//! ground truth (the simulator), and [`SensorJudge`] from the robot's own
+//! sensors (the reward node on a real robot), where the target error is read
+//! from the colour sensors and the obstacle distance from the ultrasonic
+//! ones.
+
+use serde::{Deserialize, Serialize};
+use snn_nav_world::{GroundTruth, Outcome, Rgba, SensorReadings};
+
+/// Why a reward was given (mirrors `snn_nav_msgs/Reward` causes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Cause {
+    /// Nothing happened.
+    None,
+    /// The target error fell below its threshold.
+    TargetReached,
+    /// The robot touched an obstacle or a wall.
+    Collision,
+    /// The robot got closer to an obstacle while already near it.
+    ObstacleNear,
+    /// A shaping term (heading toward the target).
+    Shaping,
+}
+
+/// One period's verdict.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reward {
+    /// Positive: reward; negative: punishment; 0: nothing.
+    pub value: f64,
+    /// The main cause (the largest term).
+    pub cause: Cause,
+}
+
+impl Reward {
+    /// No reward.
+    pub const NONE: Reward = Reward {
+        value: 0.0,
+        cause: Cause::None,
+    };
+}
+
+/// Why a reward config is invalid.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("reward.{field}: {message}")]
+pub struct RewardConfigError {
+    /// The offending field.
+    pub field: &'static str,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// The approach-punishment term.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NearObstacle {
+    /// Clearance (m) below which approaching is punished.
+    pub distance: f64,
+    /// Punishment per metre approached (≥ 0; 0 turns the term off).
+    pub gain: f64,
+}
+
+/// The rule's parameters (ground-truth front end).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RewardConfig {
+    /// Reward when the target is reached (paper: +1).
+    pub target_reached: f64,
+    /// Punishment on collision (paper: −1).
+    pub collision: f64,
+    /// Approach punishment near obstacles.
+    pub near_obstacle: NearObstacle,
+    /// Reward per radian of bearing error removed (0 = off).
+    pub heading_gain: f64,
+    /// The heading term applies while the target is closer than this (m).
+    pub heading_range: f64,
+}
+
+fn check(field: &'static str, ok: bool, value: f64, what: &str) -> Result<(), RewardConfigError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(RewardConfigError {
+            field,
+            message: format!("must be {what}, got {value}"),
+        })
+    }
+}
+
+impl RewardConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), RewardConfigError> {
+        check(
+            "target_reached",
+            self.target_reached >= 0.0,
+            self.target_reached,
+            "finite and >= 0",
+        )?;
+        check(
+            "collision",
+            self.collision <= 0.0,
+            self.collision,
+            "finite and <= 0",
+        )?;
+        let n = &self.near_obstacle;
+        check(
+            "near_obstacle.distance",
+            n.distance >= 0.0,
+            n.distance,
+            "finite and >= 0",
+        )?;
+        check(
+            "near_obstacle.gain",
+            n.gain >= 0.0,
+            n.gain,
+            "finite and >= 0",
+        )?;
+        check(
+            "heading_gain",
+            self.heading_gain >= 0.0,
+            self.heading_gain,
+            "finite and >= 0",
+        )?;
+        check(
+            "heading_range",
+            self.heading_range >= 0.0,
+            self.heading_range,
+            "finite and >= 0",
+        )?;
+        Ok(())
+    }
+}
+
+/// Adds `value` for `cause` to the verdict, keeping the largest term's cause.
+fn add(r: &mut Reward, value: f64, cause: Cause, largest: &mut f64) {
+    if value != 0.0 {
+        r.value += value;
+        if value.abs() > *largest {
+            *largest = value.abs();
+            r.cause = cause;
+        }
+    }
+}
+
+/// Judges from the world's ground truth (the simulator's view).
+#[derive(Debug, Clone)]
+pub struct GroundTruthJudge {
+    cfg: RewardConfig,
+    prev: Option<GroundTruth>,
+}
+
+impl GroundTruthJudge {
+    /// A judge with a validated config.
+    pub fn new(cfg: RewardConfig) -> Result<Self, RewardConfigError> {
+        cfg.validate()?;
+        Ok(Self { cfg, prev: None })
+    }
+
+    /// Forgets the previous period (call at each new episode).
+    pub fn reset(&mut self) {
+        self.prev = None;
+    }
+
+    /// The verdict for a period ending in `gt`, with the episode's outcome
+    /// if it ended during the period.
+    pub fn judge(&mut self, gt: &GroundTruth, outcome: Option<Outcome>) -> Reward {
+        let mut r = Reward::NONE;
+        let mut largest = 0.0;
+        match outcome {
+            Some(Outcome::Reached) => add(
+                &mut r,
+                self.cfg.target_reached,
+                Cause::TargetReached,
+                &mut largest,
+            ),
+            Some(Outcome::Collided) => {
+                add(&mut r, self.cfg.collision, Cause::Collision, &mut largest)
+            }
+            Some(Outcome::TimedOut) | None => {}
+        }
+        if let (Some(prev), None) = (&self.prev, outcome) {
+            let n = &self.cfg.near_obstacle;
+            if gt.obstacle_clearance < n.distance {
+                let approach = (prev.obstacle_clearance - gt.obstacle_clearance).max(0.0);
+                add(
+                    &mut r,
+                    -n.gain * approach,
+                    Cause::ObstacleNear,
+                    &mut largest,
+                );
+            }
+            if self.cfg.heading_gain > 0.0 && gt.target_distance < self.cfg.heading_range {
+                let turned = prev.target_bearing.abs() - gt.target_bearing.abs();
+                add(
+                    &mut r,
+                    self.cfg.heading_gain * turned,
+                    Cause::Shaping,
+                    &mut largest,
+                );
+            }
+        }
+        self.prev = Some(*gt);
+        r
+    }
+}
+
+/// The rule's parameters when judged from the robot's own sensors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorRewardConfig {
+    /// The target's colour, as the colour sensors report it.
+    pub target_colour: Rgba,
+    /// Largest per-channel difference still taken as the target's colour.
+    pub colour_tolerance: f32,
+    /// Both colour sensors at or above this intensity: the target error is
+    /// below threshold (reached). Rewarded once, until the target is lost.
+    pub reached_intensity: f32,
+    /// Reward when reached.
+    pub target_reached: f64,
+    /// Either ultrasonic range (m) below this: a collision.
+    pub collision_range: f64,
+    /// Punishment on collision (once, until the range clears).
+    pub collision: f64,
+    /// Approach punishment, on the smaller ultrasonic range.
+    pub near_obstacle: NearObstacle,
+    /// Reward per unit of summed target intensity gained (0 = off).
+    pub intensity_gain: f64,
+}
+
+impl SensorRewardConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), RewardConfigError> {
+        let f = |x: f32| f64::from(x);
+        check(
+            "colour_tolerance",
+            self.colour_tolerance >= 0.0,
+            f(self.colour_tolerance),
+            "finite and >= 0",
+        )?;
+        check(
+            "reached_intensity",
+            self.reached_intensity > 0.0 && self.reached_intensity <= 1.0,
+            f(self.reached_intensity),
+            "in (0, 1]",
+        )?;
+        check(
+            "target_reached",
+            self.target_reached >= 0.0,
+            self.target_reached,
+            "finite and >= 0",
+        )?;
+        check(
+            "collision_range",
+            self.collision_range >= 0.0,
+            self.collision_range,
+            "finite and >= 0",
+        )?;
+        check(
+            "collision",
+            self.collision <= 0.0,
+            self.collision,
+            "finite and <= 0",
+        )?;
+        let n = &self.near_obstacle;
+        check(
+            "near_obstacle.distance",
+            n.distance >= 0.0,
+            n.distance,
+            "finite and >= 0",
+        )?;
+        check(
+            "near_obstacle.gain",
+            n.gain >= 0.0,
+            n.gain,
+            "finite and >= 0",
+        )?;
+        check(
+            "intensity_gain",
+            self.intensity_gain >= 0.0,
+            self.intensity_gain,
+            "finite and >= 0",
+        )?;
+        Ok(())
+    }
+}
+
+/// Judges from the robot's own sensors (the reward node's view).
+#[derive(Debug, Clone)]
+pub struct SensorJudge {
+    cfg: SensorRewardConfig,
+    prev_range: Option<f64>,
+    prev_intensity: Option<f64>,
+    reached_latched: bool,
+    collision_latched: bool,
+}
+
+impl SensorJudge {
+    /// A judge with a validated config.
+    pub fn new(cfg: SensorRewardConfig) -> Result<Self, RewardConfigError> {
+        cfg.validate()?;
+        Ok(Self {
+            cfg,
+            prev_range: None,
+            prev_intensity: None,
+            reached_latched: false,
+            collision_latched: false,
+        })
+    }
+
+    fn target_intensity(&self, c: &snn_nav_world::ColourReading) -> f64 {
+        let t = &self.cfg.target_colour;
+        let tol = self.cfg.colour_tolerance;
+        let close = (c.colour.r - t.r).abs() <= tol
+            && (c.colour.g - t.g).abs() <= tol
+            && (c.colour.b - t.b).abs() <= tol
+            && c.colour.a > 0.0;
+        if close && c.intensity.is_finite() {
+            f64::from(c.intensity.clamp(0.0, 1.0))
+        } else {
+            0.0
+        }
+    }
+
+    /// The verdict for one set of readings. Non-finite or negative ranges
+    /// count as "nothing in range" for +inf and as contact for -inf (REP-117),
+    /// NaN as no information.
+    pub fn judge(&mut self, s: &SensorReadings) -> Reward {
+        let mut r = Reward::NONE;
+        let mut largest = 0.0;
+        let intensity: f64 = s.colour.iter().map(|c| self.target_intensity(c)).sum();
+        let both = s
+            .colour
+            .iter()
+            .all(|c| self.target_intensity(c) >= f64::from(self.cfg.reached_intensity));
+        if both && !self.reached_latched {
+            add(
+                &mut r,
+                self.cfg.target_reached,
+                Cause::TargetReached,
+                &mut largest,
+            );
+        }
+        self.reached_latched = both;
+
+        let range = s
+            .ultrasonic
+            .iter()
+            .filter_map(|u| match u.range {
+                x if x.is_nan() => None,
+                x if x == f32::NEG_INFINITY => Some(0.0),
+                x => Some(f64::from(x)),
+            })
+            .fold(f64::INFINITY, f64::min);
+        let colliding = range < self.cfg.collision_range;
+        if colliding && !self.collision_latched {
+            add(&mut r, self.cfg.collision, Cause::Collision, &mut largest);
+        }
+        self.collision_latched = colliding;
+
+        if let Some(prev) = self.prev_range {
+            let n = &self.cfg.near_obstacle;
+            if range < n.distance && prev.is_finite() {
+                add(
+                    &mut r,
+                    -n.gain * (prev - range).max(0.0),
+                    Cause::ObstacleNear,
+                    &mut largest,
+                );
+            }
+        }
+        if let Some(prev) = self.prev_intensity {
+            add(
+                &mut r,
+                self.cfg.intensity_gain * (intensity - prev),
+                Cause::Shaping,
+                &mut largest,
+            );
+        }
+        self.prev_range = Some(range);
+        self.prev_intensity = Some(intensity);
+        r
+    }
+}

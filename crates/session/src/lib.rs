@@ -1,0 +1,407 @@
+//! Episodes over the world, one control period at a time.
+//!
+//! A [`Session`] owns the world and walks it through a sequence of
+//! episodes. It is the simulator node's core (the node only translates
+//! frames to topics and commands from topics) and the in-process
+//! experiment's, so that both produce the same outcomes from the same seeds.
+//!
+//! The protocol, per control period (10 ms by default):
+//!
+//! 1. [`Session::frame`] gives the current frame: sensor readings at the
+//!    current pose, ground truth, the reward judged for the period that just
+//!    ended, and whether the episode has just ended (`terminal`).
+//! 2. The controller answers with a [`Command`]; [`Session::apply`] applies
+//!    it and advances the world by one control period (physics steps of
+//!    `world.physics.dt`, stopping at an outcome).
+//! 3. When a period ends the episode (reached, collided, timed out), the next
+//!    frame is *terminal*: it shows the final pose and carries the outcome's
+//!    reward, so the controller sees the consequence of what it did. The
+//!    command answering a terminal frame is not applied: that `apply` starts
+//!    the next episode instead, whose first frame comes next.
+//!
+//! Simulated time runs on across episodes (one period per `apply`, terminal
+//! ones included), so stamps never repeat or go back.
+
+use serde::{Deserialize, Serialize};
+use snn_nav_reward::{GroundTruthJudge, Reward, RewardConfig, RewardConfigError};
+use snn_nav_world::{
+    CommandError, EpisodeStats, GroundTruth, Outcome, Pose2, Scenario, ScenarioError, ScenarioSet,
+    SensorReadings, WheelSpeeds, World, WorldConfig, WorldError,
+};
+
+/// Why a session could not be set up or go on.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    /// The control period is not a positive whole number of physics steps.
+    #[error("control_period {period} s must be a positive multiple of world.physics.dt ({dt} s)")]
+    ControlPeriod {
+        /// The period asked for.
+        period: f64,
+        /// The physics step.
+        dt: f64,
+    },
+    /// A scenario could not be generated or is invalid.
+    #[error("episode {episode}: {source}")]
+    Scenario {
+        /// The episode concerned.
+        episode: u32,
+        /// Why.
+        source: ScenarioError,
+    },
+    /// The world refused its config or scenario.
+    #[error(transparent)]
+    World(#[from] WorldError),
+    /// The reward config is invalid.
+    #[error(transparent)]
+    Reward(#[from] RewardConfigError),
+    /// A replayed scenario set is empty.
+    #[error("the scenario set is empty")]
+    EmptyScenarioSet,
+}
+
+/// Where each episode's scenario comes from.
+#[derive(Debug, Clone)]
+pub enum ScenarioSource {
+    /// Drawn from the world config: episode `i` uses seed
+    /// [`episode_seed`]`(seed, i)`. `episodes: None` runs without end.
+    Generated {
+        /// The sequence's seed.
+        seed: u64,
+        /// How many episodes, or unbounded.
+        episodes: Option<u32>,
+    },
+    /// Replayed from a saved set, one scenario per episode, in order.
+    Replay(ScenarioSet),
+}
+
+/// The seed of episode `i` of a generated sequence (SplitMix64 of the
+/// sequence seed and the index, so neighbouring episodes are unrelated).
+pub fn episode_seed(seed: u64, i: u32) -> u64 {
+    let mut z = seed ^ (u64::from(i).wrapping_add(1)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// A wheel command, as the simulator node receives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Command {
+    /// Body velocity: linear (m/s, +x forward) and angular (rad/s, CCW).
+    Twist {
+        /// m/s.
+        linear: f64,
+        /// rad/s.
+        angular: f64,
+    },
+    /// Per-wheel angular speeds (rad/s).
+    Wheels(WheelSpeeds),
+    /// Stop both wheels.
+    Stop,
+}
+
+/// Everything the simulator publishes for one control period.
+#[derive(Debug, Clone)]
+pub struct Frame {
+    /// Simulated time since the session began, in physics steps.
+    pub time_steps: u64,
+    /// Simulated time since the session began (ns).
+    pub time_ns: u64,
+    /// The episode this frame belongs to (0-based).
+    pub episode: u32,
+    /// Sensor readings at the current pose.
+    pub readings: SensorReadings,
+    /// Ground-truth pose in the arena (odom) frame.
+    pub pose: Pose2,
+    /// Body velocity (m/s, rad/s).
+    pub twist: (f64, f64),
+    /// Ground truth at the current pose.
+    pub ground_truth: GroundTruth,
+    /// The reward judged for the period that ended with this frame.
+    pub reward: Reward,
+    /// Set when the period that ended with this frame ended the episode.
+    pub terminal: Option<Outcome>,
+}
+
+/// What happened to the episode sequence during an [`Session::apply`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    /// An episode began.
+    Started {
+        /// Its index.
+        episode: u32,
+        /// The scenario's seed, if it has one.
+        scenario_seed: Option<u64>,
+        /// The start pose.
+        start: Pose2,
+        /// The target's position.
+        target: [f64; 2],
+    },
+    /// An episode ended.
+    Ended {
+        /// Its index.
+        episode: u32,
+        /// How.
+        outcome: Outcome,
+        /// Its statistics.
+        stats: EpisodeStats,
+        /// The scenario's seed, if it has one.
+        scenario_seed: Option<u64>,
+    },
+    /// The last episode has ended: no more frames.
+    Finished,
+}
+
+/// What an [`Session::apply`] reports besides events.
+#[derive(Debug, Clone, Default)]
+pub struct ApplyReport {
+    /// Sequence events, in order.
+    pub events: Vec<Event>,
+    /// The command was clamped to the robot's limits.
+    pub clamped: bool,
+    /// The command was refused (non-finite); the robot was stopped.
+    pub refused: Option<CommandError>,
+}
+
+/// Session parameters besides the world's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SessionConfig {
+    /// Control period (s): sensors are published and commands applied once
+    /// per period.
+    pub control_period: f64,
+    /// Seed of the sensor-noise generators (episode `i` uses
+    /// `episode_seed(noise_seed, i)`).
+    pub noise_seed: u64,
+}
+
+/// The episode sequence over one world.
+pub struct Session {
+    world_cfg: WorldConfig,
+    source: ScenarioSource,
+    noise_seed: u64,
+    steps_per_period: u32,
+    dt_ns: u64,
+    judge: GroundTruthJudge,
+    world: World,
+    episode: u32,
+    scenario_seed: Option<u64>,
+    time_steps: u64,
+    reward: Reward,
+    terminal: Option<Outcome>,
+    finished: bool,
+}
+
+impl Session {
+    /// A session whose first episode has started; its `Started` event is
+    /// returned beside it.
+    pub fn new(
+        world_cfg: WorldConfig,
+        reward_cfg: RewardConfig,
+        cfg: &SessionConfig,
+        source: ScenarioSource,
+    ) -> Result<(Self, Event), SessionError> {
+        world_cfg
+            .validate()
+            .map_err(|e| SessionError::World(WorldError::from(e)))?;
+        let dt = world_cfg.physics.dt;
+        let ratio = cfg.control_period / dt;
+        let steps = ratio.round();
+        if !(cfg.control_period.is_finite() && steps >= 1.0 && (ratio - steps).abs() < 1e-9 * ratio)
+        {
+            return Err(SessionError::ControlPeriod {
+                period: cfg.control_period,
+                dt,
+            });
+        }
+        if let ScenarioSource::Replay(set) = &source
+            && set.scenarios.is_empty()
+        {
+            return Err(SessionError::EmptyScenarioSet);
+        }
+        let judge = GroundTruthJudge::new(reward_cfg)?;
+        let (scenario, scenario_seed) = Self::scenario_for(&world_cfg, &source, 0)?;
+        let world = World::new(&world_cfg, scenario, episode_seed(cfg.noise_seed, 0))?;
+        let mut s = Self {
+            dt_ns: (dt * 1e9).round() as u64,
+            world_cfg,
+            source,
+            noise_seed: cfg.noise_seed,
+            steps_per_period: steps as u32,
+            judge,
+            world,
+            episode: 0,
+            scenario_seed,
+            time_steps: 0,
+            reward: Reward::NONE,
+            terminal: None,
+            finished: false,
+        };
+        let started = s.started_event();
+        s.judge.reset();
+        let _ = s.judge.judge(&s.world.ground_truth(), None);
+        Ok((s, started))
+    }
+
+    fn scenario_for(
+        cfg: &WorldConfig,
+        source: &ScenarioSource,
+        i: u32,
+    ) -> Result<(Scenario, Option<u64>), SessionError> {
+        let err = |source| SessionError::Scenario { episode: i, source };
+        match source {
+            ScenarioSource::Generated { seed, .. } => {
+                let s = episode_seed(*seed, i);
+                Ok((Scenario::generate(cfg, s).map_err(err)?, Some(s)))
+            }
+            ScenarioSource::Replay(set) => {
+                let sc = set.scenarios[i as usize].clone();
+                sc.validate(cfg).map_err(err)?;
+                let seed = sc.seed;
+                Ok((sc, seed))
+            }
+        }
+    }
+
+    fn episode_count(&self) -> Option<u32> {
+        match &self.source {
+            ScenarioSource::Generated { episodes, .. } => *episodes,
+            ScenarioSource::Replay(set) => Some(set.scenarios.len() as u32),
+        }
+    }
+
+    fn started_event(&self) -> Event {
+        let sc = self.world.scenario();
+        Event::Started {
+            episode: self.episode,
+            scenario_seed: self.scenario_seed,
+            start: sc.start,
+            target: sc.target.position,
+        }
+    }
+
+    /// The current frame, or `None` once the last episode has ended.
+    pub fn frame(&mut self) -> Option<Frame> {
+        if self.finished {
+            return None;
+        }
+        let (v, w) = self.world.body_twist();
+        Some(Frame {
+            time_steps: self.time_steps,
+            time_ns: self.time_steps * self.dt_ns,
+            episode: self.episode,
+            readings: self.world.sense(),
+            pose: self.world.pose(),
+            twist: (v, w),
+            ground_truth: self.world.ground_truth(),
+            reward: self.reward,
+            terminal: self.terminal,
+        })
+    }
+
+    /// Applies `cmd` and advances one control period (see the crate docs).
+    pub fn apply(&mut self, cmd: Command) -> Result<ApplyReport, SessionError> {
+        let mut report = ApplyReport::default();
+        if self.finished {
+            return Ok(report);
+        }
+        self.time_steps += u64::from(self.steps_per_period);
+        if self.terminal.is_some() {
+            self.next_episode(&mut report)?;
+            return Ok(report);
+        }
+        let result = match cmd {
+            Command::Twist { linear, angular } => self.world.set_twist(linear, angular),
+            Command::Wheels(w) => self.world.set_wheel_speeds(w),
+            Command::Stop => {
+                self.world.stop();
+                Ok(Default::default())
+            }
+        };
+        match result {
+            Ok(r) => report.clamped = r.clamped,
+            Err(e) => report.refused = Some(e),
+        }
+        let outcome = self.world.advance(self.steps_per_period);
+        self.reward = self.judge.judge(&self.world.ground_truth(), outcome);
+        if let Some(outcome) = outcome {
+            self.terminal = Some(outcome);
+            report.events.push(Event::Ended {
+                episode: self.episode,
+                outcome,
+                stats: self.world.stats(),
+                scenario_seed: self.scenario_seed,
+            });
+        }
+        Ok(report)
+    }
+
+    fn next_episode(&mut self, report: &mut ApplyReport) -> Result<(), SessionError> {
+        self.terminal = None;
+        self.reward = Reward::NONE;
+        let next = self.episode + 1;
+        if self.episode_count().is_some_and(|n| next >= n) {
+            self.finished = true;
+            report.events.push(Event::Finished);
+            return Ok(());
+        }
+        let (scenario, seed) = Self::scenario_for(&self.world_cfg, &self.source, next)?;
+        self.world = World::new(
+            &self.world_cfg,
+            scenario,
+            episode_seed(self.noise_seed, next),
+        )?;
+        self.episode = next;
+        self.scenario_seed = seed;
+        self.judge.reset();
+        let _ = self.judge.judge(&self.world.ground_truth(), None);
+        report.events.push(self.started_event());
+        Ok(())
+    }
+
+    /// Starts a new episode sequence from `source`, at once (an episode in
+    /// progress is abandoned without an `Ended` event). Simulated time runs
+    /// on. Returns the first episode's `Started` event.
+    pub fn begin(&mut self, source: ScenarioSource) -> Result<Event, SessionError> {
+        if let ScenarioSource::Replay(set) = &source
+            && set.scenarios.is_empty()
+        {
+            return Err(SessionError::EmptyScenarioSet);
+        }
+        let (scenario, seed) = Self::scenario_for(&self.world_cfg, &source, 0)?;
+        self.world = World::new(&self.world_cfg, scenario, episode_seed(self.noise_seed, 0))?;
+        self.source = source;
+        self.episode = 0;
+        self.scenario_seed = seed;
+        self.terminal = None;
+        self.reward = Reward::NONE;
+        self.finished = false;
+        self.judge.reset();
+        let _ = self.judge.judge(&self.world.ground_truth(), None);
+        Ok(self.started_event())
+    }
+
+    /// Simulated time since the session began (ns).
+    pub fn time_ns(&self) -> u64 {
+        self.time_steps * self.dt_ns
+    }
+
+    /// The current world (read only).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The current episode index.
+    pub fn episode(&self) -> u32 {
+        self.episode
+    }
+
+    /// Whether the last episode has ended.
+    pub fn finished(&self) -> bool {
+        self.finished
+    }
+
+    /// Physics steps per control period.
+    pub fn steps_per_period(&self) -> u32 {
+        self.steps_per_period
+    }
+}

@@ -1,0 +1,564 @@
+//! The simulator node: a [`Session`] behind ROS 2 topics.
+//!
+//! | topic (relative, remappable) | type | QoS | |
+//! |---|---|---|---|
+//! | `ultrasonic/left`, `ultrasonic/right` | `sensor_msgs/msg/Range` | sensor data | published |
+//! | `colour/left`, `colour/right` | `snn_nav_msgs/msg/ColourReading` | sensor data | published |
+//! | `odom` | `nav_msgs/msg/Odometry` (ground truth) | sensor data | published |
+//! | `/clock` | `rosgraph_msgs/msg/Clock` | clock | published |
+//! | `reward` | `snn_nav_msgs/msg/Reward` (from ground truth) | reliable | published |
+//! | `episode` | `snn_nav_msgs/msg/EpisodeEvent` | events | published |
+//! | `cmd_vel` | `geometry_msgs/msg/Twist` or `TwistStamped` | reliable | subscribed |
+//! | `wheel_commands` | `std_msgs/msg/Float64MultiArray` `[left, right]` rad/s | reliable | subscribed |
+//!
+//! Every frame's messages carry the frame's simulated time as stamp.
+//! Commands that are not finite, or per-wheel arrays not of length 2, are
+//! refused with a rate-limited warning naming the topic, and the robot is
+//! stopped; speeds beyond the robot's limits are clamped (with a warning).
+
+use std::time::{Duration, Instant};
+
+use futures::StreamExt;
+use ros2_client::{Context, NodeOptions, Publisher};
+use snn_nav_msgs::RosMessage;
+use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
+use snn_nav_msgs::msg::{ColourReading, EpisodeEvent, Reward};
+use snn_nav_msgs::nav_msgs::Odometry;
+use snn_nav_msgs::rosgraph_msgs::Clock;
+use snn_nav_msgs::sensor_msgs::Range;
+use snn_nav_msgs::std_msgs::Float64MultiArray;
+use snn_nav_ros::names::RemapRule;
+use snn_nav_ros::node::NodeError;
+use snn_nav_ros::{RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
+use snn_nav_world::{LEFT, RIGHT, ScenarioSet};
+use tokio::sync::mpsc;
+use tracing::{info, warn};
+
+use crate::convert::{self, BadCommand};
+use crate::params::{CmdVelType, SimulatorParams, TimeMode};
+
+/// Why the node stopped with an error.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulatorError {
+    /// Creating the node or one of its topics failed.
+    #[error(transparent)]
+    Node(#[from] NodeError),
+    /// The session refused its config or a scenario.
+    #[error(transparent)]
+    Session(#[from] SessionError),
+    /// A scenario file could not be read.
+    #[error("scenario file {path}: {message}")]
+    ScenarioFile {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// Publishing failed.
+    #[error("publishing on {topic}: {message}")]
+    Publish {
+        /// The topic.
+        topic: &'static str,
+        /// rustdds' message.
+        message: String,
+    },
+}
+
+/// Requests from whoever runs the node in-process (the launcher, tests).
+#[derive(Debug)]
+pub enum Control {
+    /// Start a new episode sequence now, labelled `phase` in episode events.
+    Begin {
+        /// Where the scenarios come from.
+        source: ScenarioSource,
+        /// The label.
+        phase: String,
+    },
+    /// Stop the node's loop.
+    Shutdown,
+}
+
+/// A handle to control a running node.
+#[derive(Debug, Clone)]
+pub struct SimulatorHandle {
+    tx: mpsc::UnboundedSender<Control>,
+}
+
+impl SimulatorHandle {
+    /// Sends a request; false if the node has stopped.
+    pub fn send(&self, c: Control) -> bool {
+        self.tx.send(c).is_ok()
+    }
+}
+
+/// What the node did, returned when it stops.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SimulatorSummary {
+    /// Frames published (re-sends not counted).
+    pub frames: u64,
+    /// Commands received and applied.
+    pub commands: u64,
+    /// Commands refused as malformed.
+    pub refused: u64,
+    /// Lockstep frames re-sent after a timeout.
+    pub resends: u64,
+    /// Episodes ended.
+    pub episodes: u64,
+}
+
+enum Incoming {
+    Command(Command),
+    Bad {
+        topic: &'static str,
+        error: BadCommand,
+    },
+    ReadError {
+        topic: &'static str,
+        message: String,
+    },
+}
+
+struct Pubs {
+    us: [Publisher<Range>; 2],
+    colour: [Publisher<ColourReading>; 2],
+    odom: Publisher<Odometry>,
+    clock: Publisher<Clock>,
+    reward: Publisher<Reward>,
+    episode: Publisher<EpisodeEvent>,
+}
+
+/// The simulator node, ready to [`run`](SimulatorNode::run).
+pub struct SimulatorNode {
+    params: SimulatorParams,
+    node: RosNode,
+    pubs: Pubs,
+    session: Session,
+    phase: String,
+    pending_started: Option<Event>,
+    incoming: mpsc::Receiver<Incoming>,
+    control: mpsc::UnboundedReceiver<Control>,
+    throttle: WarnThrottle,
+    summary: SimulatorSummary,
+    active: bool,
+}
+
+fn read_scenarios(path: &str) -> Result<ScenarioSet, SimulatorError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SimulatorError::ScenarioFile {
+        path: path.into(),
+        message: e.to_string(),
+    })?;
+    ScenarioSet::from_json(&text).map_err(|e| SimulatorError::ScenarioFile {
+        path: path.into(),
+        message: e.to_string(),
+    })
+}
+
+impl SimulatorNode {
+    /// Creates the node `namespace`/`name` on `ctx`, its topics and its
+    /// session. Must be called inside a tokio runtime (it spawns the
+    /// subscription readers).
+    pub fn new(
+        ctx: &Context,
+        namespace: &str,
+        name: &str,
+        remaps: Vec<RemapRule>,
+        params: SimulatorParams,
+    ) -> Result<(Self, SimulatorHandle), SimulatorError> {
+        let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
+        let sensor = qos::sensor_data();
+        let pubs = Pubs {
+            us: [
+                node.publisher("ultrasonic/left", Range::type_name(), sensor.clone())?,
+                node.publisher("ultrasonic/right", Range::type_name(), sensor.clone())?,
+            ],
+            colour: [
+                node.publisher("colour/left", ColourReading::type_name(), sensor.clone())?,
+                node.publisher("colour/right", ColourReading::type_name(), sensor.clone())?,
+            ],
+            odom: node.publisher("odom", Odometry::type_name(), sensor)?,
+            clock: node.publisher("/clock", Clock::type_name(), qos::clock())?,
+            reward: node.publisher("reward", Reward::type_name(), qos::reliable())?,
+            episode: node.publisher("episode", EpisodeEvent::type_name(), qos::events())?,
+        };
+
+        let (tx, incoming) = mpsc::channel(1024);
+        match params.cmd_vel_type {
+            CmdVelType::Twist => {
+                let sub =
+                    node.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())?;
+                spawn_reader(sub, "cmd_vel", tx.clone(), |t: Twist| {
+                    convert::twist_command(&t)
+                });
+            }
+            CmdVelType::TwistStamped => {
+                let sub = node.subscription::<TwistStamped>(
+                    "cmd_vel",
+                    TwistStamped::type_name(),
+                    qos::reliable(),
+                )?;
+                spawn_reader(sub, "cmd_vel", tx.clone(), |t: TwistStamped| {
+                    convert::twist_command(&t.twist)
+                });
+            }
+        }
+        let sub = node.subscription::<Float64MultiArray>(
+            "wheel_commands",
+            Float64MultiArray::type_name(),
+            qos::reliable(),
+        )?;
+        spawn_reader(sub, "wheel_commands", tx, |a: Float64MultiArray| {
+            convert::wheels_command(&a)
+        });
+
+        let ep = &params.episodes;
+        let source = if ep.scenario_file.is_empty() {
+            ScenarioSource::Generated {
+                seed: ep.seed,
+                episodes: (ep.count > 0).then_some(ep.count),
+            }
+        } else {
+            let mut set = read_scenarios(&ep.scenario_file)?;
+            if ep.count > 0 {
+                set.scenarios.truncate(ep.count as usize);
+            }
+            ScenarioSource::Replay(set)
+        };
+        let (session, started) = Session::new(
+            params.world.clone(),
+            params.reward.clone(),
+            &params.session(),
+            source,
+        )?;
+        let (ctl_tx, control) = mpsc::unbounded_channel();
+        let active = params.episodes.autostart;
+        Ok((
+            Self {
+                phase: params.episodes.phase.clone(),
+                params,
+                node,
+                pubs,
+                session,
+                pending_started: Some(started),
+                incoming,
+                control,
+                throttle: WarnThrottle::new(Duration::from_secs(1)),
+                summary: SimulatorSummary::default(),
+                active,
+            },
+            SimulatorHandle { tx: ctl_tx },
+        ))
+    }
+
+    /// The node's fully resolved name of a topic (for tests and logs).
+    pub fn resolve(&self, topic: &str) -> String {
+        self.node.resolve(topic).unwrap_or_else(|e| e.to_string())
+    }
+
+    /// Runs until [`Control::Shutdown`] (or the handle is dropped).
+    pub async fn run(mut self) -> Result<SimulatorSummary, SimulatorError> {
+        info!(
+            node = %format!("{}/{}", self.node.namespace(), self.node.name()),
+            mode = ?self.params.time_mode,
+            "simulator running"
+        );
+        match self.params.time_mode {
+            TimeMode::Lockstep => self.run_lockstep().await?,
+            TimeMode::Realtime => self.run_realtime().await?,
+        }
+        Ok(self.summary)
+    }
+
+    /// Handles a control request; returns false on shutdown.
+    fn control(&mut self, c: Option<Control>) -> Result<bool, SimulatorError> {
+        match c {
+            Some(Control::Begin { source, phase }) => {
+                let started = self.session.begin(source)?;
+                self.phase = phase;
+                self.active = true;
+                self.pending_started = Some(started);
+                Ok(true)
+            }
+            Some(Control::Shutdown) | None => Ok(false),
+        }
+    }
+
+    /// Publishes the current frame (and a pending `Started` event first).
+    fn publish_current(&mut self) -> Result<Option<Frame>, SimulatorError> {
+        let Some(frame) = self.session.frame() else {
+            return Ok(None);
+        };
+        if let Some(started) = self.pending_started.take() {
+            self.publish_event(&started, frame.time_ns)?;
+        }
+        self.publish_frame(&frame)?;
+        self.summary.frames += 1;
+        Ok(Some(frame))
+    }
+
+    fn publish_frame(&self, f: &Frame) -> Result<(), SimulatorError> {
+        let p = &self.params;
+        let w = &p.world;
+        let ns = f.time_ns;
+        let err = |topic: &'static str| {
+            move |e: ros2_client::WriteError<_>| SimulatorError::Publish {
+                topic,
+                message: format!("{e:?}"),
+            }
+        };
+        if p.publish_clock {
+            self.pubs
+                .clock
+                .publish(convert::clock(ns))
+                .map_err(err("/clock"))?;
+        }
+        self.pubs
+            .odom
+            .publish(convert::odometry(f, &p.frames))
+            .map_err(err("odom"))?;
+        self.pubs
+            .reward
+            .publish(convert::reward(f, &p.frames.base))
+            .map_err(err("reward"))?;
+        let us_frames = [&p.frames.ultrasonic_left, &p.frames.ultrasonic_right];
+        let colour_frames = [&p.frames.colour_left, &p.frames.colour_right];
+        for side in [LEFT, RIGHT] {
+            self.pubs.us[side]
+                .publish(convert::range(
+                    ns,
+                    us_frames[side],
+                    &f.readings.ultrasonic[side],
+                    w.ultrasonic.noise_std,
+                ))
+                .map_err(err("ultrasonic"))?;
+            self.pubs.colour[side]
+                .publish(convert::colour(
+                    ns,
+                    colour_frames[side],
+                    &f.readings.colour[side],
+                    w.colour.field_of_view,
+                    w.colour.max_range,
+                ))
+                .map_err(err("colour"))?;
+        }
+        Ok(())
+    }
+
+    fn publish_event(&mut self, e: &Event, ns: u64) -> Result<(), SimulatorError> {
+        if let Event::Ended {
+            episode,
+            outcome,
+            stats,
+            ..
+        } = e
+        {
+            self.summary.episodes += 1;
+            info!(
+                phase = %self.phase,
+                episode,
+                %outcome,
+                duration_s = stats.elapsed,
+                "episode ended"
+            );
+        }
+        if let Some(m) = convert::episode_event(e, ns, &self.phase, &self.params.frames.odom) {
+            self.pubs
+                .episode
+                .publish(m)
+                .map_err(|e| SimulatorError::Publish {
+                    topic: "episode",
+                    message: format!("{e:?}"),
+                })?;
+        }
+        Ok(())
+    }
+
+    fn apply(&mut self, cmd: Command) -> Result<(), SimulatorError> {
+        let frame_ns = self.session.time_ns();
+        let report = self.session.apply(cmd)?;
+        if report.clamped {
+            warn_throttled!(
+                self.throttle,
+                "clamped",
+                "command beyond the robot's limits: clamped"
+            );
+        }
+        if let Some(e) = &report.refused {
+            warn_throttled!(
+                self.throttle,
+                "refused",
+                "command refused, robot stopped: {e}"
+            );
+        }
+        for e in &report.events {
+            match e {
+                Event::Started { .. } => self.pending_started = Some(e.clone()),
+                _ => self.publish_event(e, frame_ns)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// Turns an incoming message into a command to apply, logging bad ones.
+    fn accept(&mut self, m: Incoming) -> Option<Command> {
+        match m {
+            Incoming::Command(c) => {
+                self.summary.commands += 1;
+                Some(c)
+            }
+            Incoming::Bad { topic, error } => {
+                self.summary.refused += 1;
+                warn_throttled!(
+                    self.throttle,
+                    topic,
+                    "{topic}: refused ({error}); robot stopped"
+                );
+                Some(Command::Stop)
+            }
+            Incoming::ReadError { topic, message } => {
+                warn_throttled!(
+                    self.throttle,
+                    topic,
+                    "{topic}: undecodable message dropped: {message}"
+                );
+                None
+            }
+        }
+    }
+
+    async fn run_lockstep(&mut self) -> Result<(), SimulatorError> {
+        let resend = Duration::from_secs_f64(self.params.lockstep_resend);
+        loop {
+            if !self.active {
+                let c = self.control.recv().await;
+                if !self.control(c)? {
+                    return Ok(());
+                }
+                continue;
+            }
+            // Answers to earlier frames must not count for this one.
+            while self.incoming.try_recv().is_ok() {}
+            let Some(frame) = self.publish_current()? else {
+                self.active = false;
+                continue;
+            };
+            let mut waited = Instant::now();
+            let cmd = loop {
+                tokio::select! {
+                    m = self.incoming.recv() => {
+                        let Some(m) = m else { return Ok(()) };
+                        if let Some(c) = self.accept(m) {
+                            break Some(c);
+                        }
+                    }
+                    c = self.control.recv() => {
+                        if !self.control(c)? {
+                            return Ok(());
+                        }
+                        break None;
+                    }
+                    _ = tokio::time::sleep_until((waited + resend).into()) => {
+                        self.summary.resends += 1;
+                        warn_throttled!(
+                            self.throttle,
+                            "lockstep",
+                            "lockstep: no command for the frame at t = {:.3} s within {:.2} s; re-sending it",
+                            frame.time_ns as f64 * 1e-9,
+                            resend.as_secs_f64()
+                        );
+                        self.publish_frame(&frame)?;
+                        waited = Instant::now();
+                    }
+                }
+            };
+            if let Some(cmd) = cmd {
+                self.apply(cmd)?;
+            }
+        }
+    }
+
+    async fn run_realtime(&mut self) -> Result<(), SimulatorError> {
+        let p = &self.params;
+        let period = Duration::from_secs_f64(p.control_period / p.realtime_factor);
+        let watchdog = Duration::from_secs_f64(p.watchdog_timeout / p.realtime_factor);
+        let mut ticker = tokio::time::interval(period);
+        ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+        let mut latest = Command::Stop;
+        let mut last_cmd: Option<Instant> = None;
+        let mut stopped_by_watchdog = true;
+        if self.active {
+            self.publish_current()?;
+        }
+        loop {
+            tokio::select! {
+                _ = ticker.tick(), if self.active => {
+                    let fresh = last_cmd.is_some_and(|t| t.elapsed() <= watchdog);
+                    let cmd = if fresh {
+                        stopped_by_watchdog = false;
+                        latest
+                    } else {
+                        if !stopped_by_watchdog && last_cmd.is_some() {
+                            warn!(
+                                "watchdog: no command for {:.2} s; robot stopped",
+                                self.params.watchdog_timeout
+                            );
+                        }
+                        stopped_by_watchdog = true;
+                        Command::Stop
+                    };
+                    self.apply(cmd)?;
+                    if self.publish_current()?.is_none() {
+                        self.active = false;
+                    }
+                }
+                m = self.incoming.recv() => {
+                    let Some(m) = m else { return Ok(()) };
+                    if let Some(c) = self.accept(m) {
+                        latest = c;
+                        last_cmd = Some(Instant::now());
+                    }
+                }
+                c = self.control.recv() => {
+                    if !self.control(c)? {
+                        return Ok(());
+                    }
+                    if self.active {
+                        self.publish_current()?;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Reads a subscription in its own task, forwarding decoded commands.
+fn spawn_reader<T, F>(
+    sub: ros2_client::Subscription<T>,
+    topic: &'static str,
+    tx: mpsc::Sender<Incoming>,
+    decode: F,
+) where
+    T: serde::de::DeserializeOwned + Send + 'static,
+    F: Fn(T) -> Result<Command, BadCommand> + Send + 'static,
+{
+    tokio::spawn(async move {
+        let mut stream = Box::pin(sub.async_stream());
+        while let Some(r) = stream.next().await {
+            let m = match r {
+                Ok((msg, _info)) => match decode(msg) {
+                    Ok(c) => Incoming::Command(c),
+                    Err(error) => Incoming::Bad { topic, error },
+                },
+                Err(e) => Incoming::ReadError {
+                    topic,
+                    message: e.to_string(),
+                },
+            };
+            // A full queue means the node is far behind: drop, never block
+            // the DDS reader.
+            if let Err(mpsc::error::TrySendError::Closed(_)) = tx.try_send(m) {
+                break;
+            }
+        }
+    });
+}
