@@ -1,0 +1,218 @@
+//! The brain's parameters (`config/brain.yaml`, under `brain:`).
+
+use serde::{Deserialize, Serialize};
+use snn_nav_spiking::NetworkConfig;
+
+/// Why the brain's config is unusable.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("{field}: {message}")]
+pub struct BrainConfigError {
+    /// The dotted parameter path.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+fn err(field: &str, message: impl Into<String>) -> BrainConfigError {
+    BrainConfigError {
+        field: field.to_owned(),
+        message: message.into(),
+    }
+}
+
+fn finite_at_least(field: &str, v: f64, min: f64) -> Result<(), BrainConfigError> {
+    if v.is_finite() && v >= min {
+        Ok(())
+    } else {
+        Err(err(field, format!("must be finite and >= {min}, got {v}")))
+    }
+}
+
+/// The network's group names that the brain drives and reads.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroupNames {
+    /// Target seen on the left.
+    pub target_left: String,
+    /// Target seen on the right.
+    pub target_right: String,
+    /// Obstacle on the left.
+    pub obstacle_left: String,
+    /// Obstacle on the right.
+    pub obstacle_right: String,
+    /// Left motor.
+    pub motor_left: String,
+    /// Right motor.
+    pub motor_right: String,
+}
+
+/// How the colour readings drive the target groups.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TargetEncoding {
+    /// The target's colour `[r, g, b]` in [0, 1], as the sensors report it.
+    pub colour: [f32; 3],
+    /// Largest per-channel difference still read as the target.
+    pub colour_tolerance: f32,
+    /// Current (pA-like Izhikevich units) into each neuron of the group when
+    /// the target is seen at all (intensity just above 0).
+    pub current_seen: f64,
+    /// Extra current per unit of intensity (intensity 1 adds all of it).
+    pub current_per_intensity: f64,
+}
+
+/// How the ultrasonic ranges drive the obstacle groups.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleEncoding {
+    /// At or below this range (m) the drive is full.
+    pub near: f64,
+    /// At or beyond this range (m) there is no drive.
+    pub far: f64,
+    /// Current into each neuron of the group at full drive (linear in
+    /// between).
+    pub current_max: f64,
+}
+
+/// Sensor encoding.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EncodingConfig {
+    /// Control period in network steps (ms): the sensors are encoded and a
+    /// command decoded once per period (paper: 10 ms).
+    pub period_ms: u32,
+    /// Target groups.
+    pub target: TargetEncoding,
+    /// Obstacle groups.
+    pub obstacle: ObstacleEncoding,
+    /// Gaussian noise std (per ms) on every sensory neuron, so that neurons
+    /// with the same drive do not fire in lock step.
+    pub sensory_noise_std: f64,
+}
+
+/// Motor decoding.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DecodingConfig {
+    /// Forward speed (m/s), constant: the network steers.
+    pub base_speed: f64,
+    /// Turn rate (rad/s) per unit of smoothed (MR − ML) spikes per neuron
+    /// per period.
+    pub turn_gain: f64,
+    /// Largest turn rate commanded (rad/s).
+    pub max_angular: f64,
+    /// Smoothing of the spike-count difference, per period, in (0, 1]:
+    /// 1 uses the last period alone.
+    pub smoothing: f64,
+}
+
+/// Exploration currents.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExplorationConfig {
+    /// Constant current into every motor neuron, both phases.
+    pub motor_bias: f64,
+    /// Training ("motor babbling"): each motor group gets an extra current
+    /// drawn from N(0, babbling_std), redrawn every `babbling_hold_ms`
+    /// independently for the two groups, so the robot tries turns.
+    pub babbling_std: f64,
+    /// How long a babbling draw is held (ms).
+    pub babbling_hold_ms: u32,
+    /// Per-neuron Gaussian noise std (per ms) on motor neurons in training.
+    pub train_noise_std: f64,
+    /// Testing: per-neuron Gaussian background noise std (per ms) on motor
+    /// neurons, the same on both sides (no left/right bias).
+    pub background_noise_std: f64,
+}
+
+/// Learning.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LearningConfig {
+    /// Multiplies every reward before it enters dopamine.
+    pub reward_scale: f64,
+}
+
+/// Every brain parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BrainConfig {
+    /// The spiking network.
+    pub network: NetworkConfig,
+    /// Group names.
+    pub groups: GroupNames,
+    /// Sensors to currents.
+    pub encoding: EncodingConfig,
+    /// Spikes to wheels.
+    pub decoding: DecodingConfig,
+    /// Exploration.
+    pub exploration: ExplorationConfig,
+    /// Learning.
+    pub learning: LearningConfig,
+}
+
+impl BrainConfig {
+    /// Checks every value (the network's own checks included).
+    pub fn validate(&self) -> Result<(), BrainConfigError> {
+        self.network
+            .validate()
+            .map_err(|e| err("network", e.to_string()))?;
+        let e = &self.encoding;
+        if e.period_ms == 0 {
+            return Err(err("encoding.period_ms", "must be >= 1"));
+        }
+        for (i, c) in e.target.colour.iter().enumerate() {
+            if !(c.is_finite() && (0.0..=1.0).contains(c)) {
+                return Err(err(
+                    "encoding.target.colour",
+                    format!("channel {i} must be in [0, 1], got {c}"),
+                ));
+            }
+        }
+        finite_at_least(
+            "encoding.target.colour_tolerance",
+            f64::from(e.target.colour_tolerance),
+            0.0,
+        )?;
+        finite_at_least("encoding.target.current_seen", e.target.current_seen, 0.0)?;
+        finite_at_least(
+            "encoding.target.current_per_intensity",
+            e.target.current_per_intensity,
+            0.0,
+        )?;
+        finite_at_least("encoding.obstacle.near", e.obstacle.near, 0.0)?;
+        finite_at_least("encoding.obstacle.current_max", e.obstacle.current_max, 0.0)?;
+        if !(e.obstacle.far.is_finite() && e.obstacle.far > e.obstacle.near) {
+            return Err(err(
+                "encoding.obstacle.far",
+                format!(
+                    "must be finite and > encoding.obstacle.near ({}), got {}",
+                    e.obstacle.near, e.obstacle.far
+                ),
+            ));
+        }
+        finite_at_least("encoding.sensory_noise_std", e.sensory_noise_std, 0.0)?;
+        let d = &self.decoding;
+        finite_at_least("decoding.base_speed", d.base_speed, 0.0)?;
+        finite_at_least("decoding.turn_gain", d.turn_gain, 0.0)?;
+        finite_at_least("decoding.max_angular", d.max_angular, 0.0)?;
+        if !(d.smoothing.is_finite() && d.smoothing > 0.0 && d.smoothing <= 1.0) {
+            return Err(err(
+                "decoding.smoothing",
+                format!("must be in (0, 1], got {}", d.smoothing),
+            ));
+        }
+        let x = &self.exploration;
+        if !x.motor_bias.is_finite() {
+            return Err(err("exploration.motor_bias", "must be finite"));
+        }
+        finite_at_least("exploration.babbling_std", x.babbling_std, 0.0)?;
+        if x.babbling_hold_ms == 0 {
+            return Err(err("exploration.babbling_hold_ms", "must be >= 1"));
+        }
+        finite_at_least("exploration.train_noise_std", x.train_noise_std, 0.0)?;
+        finite_at_least("exploration.background_noise_std", x.background_noise_std, 0.0)?;
+        finite_at_least("learning.reward_scale", self.learning.reward_scale, 0.0)?;
+        Ok(())
+    }
+}

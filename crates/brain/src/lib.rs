@@ -1,0 +1,369 @@
+//! The robot's brain as a pure library (no DDS, no I/O, deterministic from
+//! a seed).
+//!
+//! Once per control period (10 ms, the paper's encoding period) the brain
+//! [`tick`](Brain::tick)s:
+//!
+//! 1. the period's reward enters dopamine (`DA += reward_scale × r`,
+//!    clamped to the network's dopamine bounds);
+//! 2. the four sensor readings become constant currents into the four
+//!    sensory groups ([`encode`]): the colour sensors drive `tarL`/`tarR`
+//!    when they see the target's colour (more current the higher the
+//!    intensity), the ultrasonic sensors drive `obsL`/`obsR` linearly from
+//!    0 at `far` to full at `near`;
+//! 3. exploration currents are set ([`ExplorationConfig`]): in training,
+//!    motor babbling (a random extra current per motor group, redrawn every
+//!    `babbling_hold_ms`) plus per-neuron noise; in testing, unbiased
+//!    per-neuron background noise, the same on both sides;
+//! 4. the network runs for the period (1 ms steps), learning with DA-STDP in
+//!    training and frozen in testing;
+//! 5. the motor groups' spike counts become a command ([`decode`]): a
+//!    constant forward speed, and a turn rate proportional to the smoothed
+//!    difference (MR − ML) of spikes per neuron (MR faster than ML turns
+//!    left, counter-clockwise, as a right wheel faster than the left does).
+//!
+//! The command answers the readings of the same period, one period late in
+//! wall terms, as a real controller's would.
+
+pub mod config;
+
+use rand::SeedableRng;
+use rand_distr::{Distribution, Normal};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use serde::{Deserialize, Serialize};
+use snn_nav_spiking::{GroupId, Learning, Network, Noise, PopulationId};
+
+pub use config::{BrainConfig, BrainConfigError};
+use config::{DecodingConfig, EncodingConfig};
+
+/// One colour sensor's reading, as `snn_nav_msgs/ColourReading` carries it.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ColourSample {
+    /// Red, in [0, 1].
+    pub r: f32,
+    /// Green.
+    pub g: f32,
+    /// Blue.
+    pub b: f32,
+    /// Alpha: 0 when nothing is seen.
+    pub a: f32,
+    /// Salience in [0, 1].
+    pub intensity: f32,
+}
+
+/// One period's sensor readings (index 0 left, 1 right), in the units and
+/// precision of their ROS messages (f32), so that a brain fed from DDS and
+/// one fed in-process see the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct SensorInput {
+    /// Ultrasonic ranges (m); REP-117: +inf nothing in range, -inf too
+    /// close. NaN is not allowed here: the caller drops invalid readings.
+    pub range: [f32; 2],
+    /// Colour readings.
+    pub colour: [ColourSample; 2],
+}
+
+/// A wheel command as a body twist.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Action {
+    /// m/s, forward.
+    pub linear: f64,
+    /// rad/s, counter-clockwise.
+    pub angular: f64,
+}
+
+/// Training (learning, babbling) or testing (frozen, background noise).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    /// Weights learn; motor babbling explores.
+    Train,
+    /// Weights frozen; unbiased background currents.
+    Test,
+}
+
+impl std::fmt::Display for Phase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Phase::Train => "train",
+            Phase::Test => "test",
+        })
+    }
+}
+
+impl std::str::FromStr for Phase {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "train" | "training" => Ok(Phase::Train),
+            "test" | "testing" => Ok(Phase::Test),
+            other => Err(format!("unknown phase {other:?} (expected train or test)")),
+        }
+    }
+}
+
+/// Why the brain cannot be built or fed.
+#[derive(Debug, thiserror::Error)]
+pub enum BrainError {
+    /// The config is invalid.
+    #[error(transparent)]
+    Config(#[from] BrainConfigError),
+    /// A configured group or population does not exist in the network.
+    #[error("groups.{role}: the network has no group {name:?}")]
+    NoSuchGroup {
+        /// The role (`target_left`, ...).
+        role: &'static str,
+        /// The name looked for.
+        name: String,
+    },
+    /// The network refused an input (a bug upstream: inputs are checked).
+    #[error("network input: {0}")]
+    Input(String),
+    /// The network could not be built.
+    #[error("network: {0}")]
+    Network(String),
+    /// A reading is not usable.
+    #[error("bad sensor input: {0}")]
+    BadInput(String),
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Groups {
+    tar: [GroupId; 2],
+    obs: [GroupId; 2],
+    motor: [GroupId; 2],
+    motor_pop: PopulationId,
+    sensory_pops: [PopulationId; 4],
+    motor_size: [f64; 2],
+}
+
+/// Current into the target group of one side.
+pub fn encode_target(c: &ColourSample, e: &EncodingConfig) -> f64 {
+    let t = &e.target;
+    let tol = t.colour_tolerance;
+    let is_target = c.a > 0.0
+        && c.intensity > 0.0
+        && (c.r - t.colour[0]).abs() <= tol
+        && (c.g - t.colour[1]).abs() <= tol
+        && (c.b - t.colour[2]).abs() <= tol;
+    if is_target {
+        t.current_seen + t.current_per_intensity * f64::from(c.intensity.clamp(0.0, 1.0))
+    } else {
+        0.0
+    }
+}
+
+/// Current into the obstacle group of one side.
+pub fn encode_obstacle(range: f32, e: &EncodingConfig) -> f64 {
+    let o = &e.obstacle;
+    let r = f64::from(range);
+    let proximity = if r == f64::NEG_INFINITY || r <= o.near {
+        1.0
+    } else if r >= o.far {
+        0.0
+    } else {
+        (o.far - r) / (o.far - o.near)
+    };
+    o.current_max * proximity
+}
+
+/// The command for a smoothed spike difference `d` (MR − ML, spikes per
+/// neuron per period).
+pub fn decode(d: f64, c: &DecodingConfig) -> Action {
+    Action {
+        linear: c.base_speed,
+        angular: (c.turn_gain * d).clamp(-c.max_angular, c.max_angular),
+    }
+}
+
+/// The brain: network, encoder, exploration and decoder.
+pub struct Brain {
+    cfg: BrainConfig,
+    net: Network,
+    groups: Groups,
+    phase: Phase,
+    rng: Xoshiro256PlusPlus,
+    babble: [f64; 2],
+    babble_left_ms: u32,
+    smoothed: f64,
+    last_counts: [u64; 2],
+    ticks: u64,
+}
+
+fn group(net: &Network, role: &'static str, name: &str) -> Result<GroupId, BrainError> {
+    net.group(name).ok_or_else(|| BrainError::NoSuchGroup {
+        role,
+        name: name.to_owned(),
+    })
+}
+
+impl Brain {
+    /// A brain in the training phase, from a validated config.
+    pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, BrainError> {
+        cfg.validate()?;
+        let net = Network::new(&cfg.network, seed).map_err(|e| BrainError::Network(e.to_string()))?;
+        Self::with_network(cfg, net, seed)
+    }
+
+    /// A brain around an existing network (a loaded checkpoint, say).
+    pub fn with_network(cfg: BrainConfig, net: Network, seed: u64) -> Result<Self, BrainError> {
+        cfg.validate()?;
+        let g = &cfg.groups;
+        let tar = [
+            group(&net, "target_left", &g.target_left)?,
+            group(&net, "target_right", &g.target_right)?,
+        ];
+        let obs = [
+            group(&net, "obstacle_left", &g.obstacle_left)?,
+            group(&net, "obstacle_right", &g.obstacle_right)?,
+        ];
+        let motor = [
+            group(&net, "motor_left", &g.motor_left)?,
+            group(&net, "motor_right", &g.motor_right)?,
+        ];
+        let groups = Groups {
+            tar,
+            obs,
+            motor,
+            motor_pop: net.group_population(motor[0]),
+            sensory_pops: [tar[0], tar[1], obs[0], obs[1]].map(|g| net.group_population(g)),
+            motor_size: motor.map(|g| net.group_size(g) as f64),
+        };
+        // Babbling draws come from their own stream, apart from the
+        // network's noise, so that changing one leaves the other alone.
+        let rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0xb4bb_1e5e_ed00_0001);
+        let mut b = Self {
+            cfg,
+            net,
+            groups,
+            phase: Phase::Train,
+            rng,
+            babble: [0.0; 2],
+            babble_left_ms: 0,
+            smoothed: 0.0,
+            last_counts: [0; 2],
+            ticks: 0,
+        };
+        b.set_phase(Phase::Train)?;
+        Ok(b)
+    }
+
+    /// Switches phase: training learns and babbles; testing freezes the
+    /// weights and uses unbiased background noise.
+    pub fn set_phase(&mut self, phase: Phase) -> Result<(), BrainError> {
+        self.phase = phase;
+        let x = &self.cfg.exploration;
+        let std = match phase {
+            Phase::Train => x.train_noise_std,
+            Phase::Test => x.background_noise_std,
+        };
+        let inp = |e: snn_nav_spiking::InputError| BrainError::Input(e.to_string());
+        self.net
+            .set_noise(self.groups.motor_pop, Noise { mean: 0.0, std })
+            .map_err(inp)?;
+        let sensory_std = self.cfg.encoding.sensory_noise_std;
+        for p in self.groups.sensory_pops {
+            if p != self.groups.motor_pop {
+                self.net
+                    .set_noise(p, Noise { mean: 0.0, std: sensory_std })
+                    .map_err(inp)?;
+            }
+        }
+        match phase {
+            Phase::Train => self.net.set_learning(Learning::On {
+                rate: self.cfg.network.learning_rate,
+            }),
+            Phase::Test => {
+                self.net.set_learning(Learning::Frozen);
+                self.babble = [0.0; 2];
+                self.babble_left_ms = 0;
+            }
+        }
+        Ok(())
+    }
+
+    /// The current phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// One control period: reward, encode, explore, run, decode.
+    pub fn tick(&mut self, input: &SensorInput, reward: f32) -> Result<Action, BrainError> {
+        if input.range.iter().any(|r| r.is_nan()) {
+            return Err(BrainError::BadInput("NaN ultrasonic range".into()));
+        }
+        let inp = |e: snn_nav_spiking::InputError| BrainError::Input(e.to_string());
+        if reward != 0.0 && self.phase == Phase::Train {
+            self.net
+                .reward(f64::from(reward) * self.cfg.learning.reward_scale)
+                .map_err(inp)?;
+        }
+        let e = &self.cfg.encoding;
+        for side in 0..2 {
+            let t = encode_target(&input.colour[side], e);
+            let o = encode_obstacle(input.range[side], e);
+            self.net.set_group_current(self.groups.tar[side], t).map_err(inp)?;
+            self.net.set_group_current(self.groups.obs[side], o).map_err(inp)?;
+        }
+        let period = e.period_ms;
+        let x = &self.cfg.exploration;
+        let mut left = period;
+        while left > 0 {
+            // Babbling draws change only at their own boundaries, which may
+            // fall inside a period: run up to each boundary.
+            if self.phase == Phase::Train && self.babble_left_ms == 0 {
+                let n = Normal::new(0.0, x.babbling_std).expect("validated std");
+                self.babble = [n.sample(&mut self.rng), n.sample(&mut self.rng)];
+                self.babble_left_ms = x.babbling_hold_ms;
+            }
+            let chunk = if self.phase == Phase::Train {
+                left.min(self.babble_left_ms)
+            } else {
+                left
+            };
+            for side in 0..2 {
+                self.net
+                    .set_group_current(self.groups.motor[side], x.motor_bias + self.babble[side])
+                    .map_err(inp)?;
+            }
+            self.net.run(chunk);
+            left -= chunk;
+            if self.phase == Phase::Train {
+                self.babble_left_ms -= chunk;
+            }
+        }
+        let counts = self.net.take_group_spike_counts();
+        let c = self.groups.motor.map(|g| counts.get(g));
+        self.last_counts = c;
+        let d = c[1] as f64 / self.groups.motor_size[1] - c[0] as f64 / self.groups.motor_size[0];
+        let s = self.cfg.decoding.smoothing;
+        self.smoothed += s * (d - self.smoothed);
+        self.ticks += 1;
+        Ok(decode(self.smoothed, &self.cfg.decoding))
+    }
+
+    /// Motor spike counts `[ML, MR]` of the last period.
+    pub fn last_motor_counts(&self) -> [u64; 2] {
+        self.last_counts
+    }
+
+    /// Periods run so far.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The network.
+    pub fn network(&self) -> &Network {
+        &self.net
+    }
+
+    /// The network, mutably (observation that needs a sync).
+    pub fn network_mut(&mut self) -> &mut Network {
+        &mut self.net
+    }
+
+    /// The config.
+    pub fn config(&self) -> &BrainConfig {
+        &self.cfg
+    }
+}
