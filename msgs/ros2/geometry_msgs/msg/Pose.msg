@@ -1,0 +1,4 @@
+# Position and orientation.
+
+Point position
+Quaternion orientation

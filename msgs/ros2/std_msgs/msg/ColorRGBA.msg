@@ -1,0 +1,6 @@
+# A colour with opacity, each component in [0, 1].
+
+float32 r
+float32 g
+float32 b
+float32 a

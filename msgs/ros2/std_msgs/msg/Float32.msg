@@ -1,0 +1,3 @@
+# One 32-bit float.
+
+float32 data

@@ -1,0 +1,3 @@
+# One 64-bit float.
+
+float64 data

@@ -1,0 +1,3 @@
+# One string.
+
+string data
