@@ -555,8 +555,7 @@ class Discovery:
         return [s for s in self.publications.values() if s.topic_name == dds_topic]
 
 
-def wait_for_writers(dp, dds_topic, timeout):
-    discovery = Discovery(dp)
+def wait_for_writers(discovery, dds_topic, timeout):
     deadline = time.monotonic() + timeout
     while True:
         discovery.poll()
@@ -564,6 +563,24 @@ def wait_for_writers(dp, dds_topic, timeout):
         if writers or time.monotonic() >= deadline:
             return writers
         time.sleep(0.02)
+
+
+def is_reliable(qos):
+    return any(p.startswith("Policy.Reliability.Reliable") for p in policy_names(qos))
+
+
+def is_latched(qos):
+    return any(p.startswith("Policy.Durability.TransientLocal") for p in policy_names(qos))
+
+
+def reader_qos_for(writers, reliability, durability):
+    """ros2 topic echo's rule: reliable / transient local only if every
+    publisher is; with none known, best effort and volatile (match anyone)."""
+    if reliability == "auto":
+        reliability = "reliable" if writers and all(is_reliable(w.qos) for w in writers) else "best_effort"
+    if durability == "auto":
+        durability = "transient_local" if writers and all(is_latched(w.qos) for w in writers) else "volatile"
+    return reliability, durability
 
 
 # ---------------------------------------------------------------------------
@@ -619,14 +636,16 @@ def cmd_echo(args, registry):
     dp = participant(args)
     start = time.monotonic()
     spec = registry.lookup(args.type) if args.type else None
+    adaptive = args.qos == "auto" or args.durability == "auto"
+    discovery = Discovery(dp)
     writers = []
-    if spec is None or args.qos == "auto" or args.durability == "auto":
-        # ros2 topic echo adapts to the publishers: wait (bounded) for one.
+    if spec is None or adaptive:
+        # Like ros2 topic echo, look at the publishers first (bounded wait).
         if spec is None:
             wait = args.timeout if args.timeout is not None else float("inf")
         else:
             wait = min(args.timeout if args.timeout is not None else 2.0, 2.0)
-        writers = wait_for_writers(dp, dds_topic, wait)
+        writers = wait_for_writers(discovery, dds_topic, wait)
     if spec is None:
         if not writers:
             raise UserError("no publisher on %s within %.1f s, so its type is unknown: give TYPE" % (args.topic, wait))
@@ -639,27 +658,30 @@ def cmd_echo(args, registry):
         print("ros2_inspect: warning: %s also has publishers of type %s, which will not match %s"
               % (args.topic, ", ".join(other), spec.full_name), file=sys.stderr)
 
-    reliability, durability = args.qos, args.durability
-    policies = [policy_names(w.qos) for w in writers]
-    if reliability == "auto":
-        reliable = bool(policies) and all(any(p.startswith("Policy.Reliability.Reliable") for p in ps) for ps in policies)
-        reliability = "reliable" if reliable else "best_effort"
-    if durability == "auto":
-        latched = bool(policies) and all(any(p.startswith("Policy.Durability.TransientLocal") for p in ps) for ps in policies)
-        durability = "transient_local" if latched else "volatile"
-    if args.verbose:
-        print("ros2_inspect: %s [%s], %d publisher(s), reader %s %s depth %d"
-              % (args.topic, spec.full_name, len(writers), reliability, durability, args.depth), file=sys.stderr)
-
-    from cyclonedds.core import ReadCondition, SampleState, ViewState, InstanceState, WaitSet
+    from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
     from cyclonedds.sub import DataReader
     from cyclonedds.topic import Topic
 
-    cls = registry.idl_class(spec)
-    reader = DataReader(dp, Topic(dp, dds_topic, cls), qos=make_qos(reliability, durability, args.depth, False))
-    condition = ReadCondition(reader, SampleState.Any | ViewState.Any | InstanceState.Any)
+    topic = Topic(dp, dds_topic, registry.idl_class(spec))
     waitset = WaitSet(dp)
-    waitset.attach(condition)
+    current = {}
+
+    def open_reader(qos_choice):
+        if current:
+            waitset.detach(current["condition"])  # the old reader goes with its last reference
+        reader = DataReader(dp, topic, qos=make_qos(qos_choice[0], qos_choice[1], args.depth, False))
+        condition = ReadCondition(reader, SampleState.Any | ViewState.Any | InstanceState.Any)
+        waitset.attach(condition)
+        current.update(reader=reader, condition=condition, qos=qos_choice)
+        if args.verbose:
+            print("ros2_inspect: %s [%s], %d publisher(s), reader %s %s depth %d"
+                  % (args.topic, spec.full_name, len(writers), qos_choice[0], qos_choice[1], args.depth),
+                  file=sys.stderr)
+
+    open_reader(reader_qos_for(writers, args.qos, args.durability))
+    # With no publisher known yet the reader matches anyone; once publishers
+    # show up, switch to what they call for (e.g. transient local history).
+    watch = adaptive and not writers
 
     wanted = 1 if args.once else args.count
     received = 0
@@ -668,8 +690,17 @@ def cmd_echo(args, registry):
         remaining = None if deadline is None else deadline - time.monotonic()
         if remaining is not None and remaining <= 0:
             break
-        waitset.wait(seconds(min(remaining, 0.5)) if remaining is not None else seconds(0.5))
-        for sample in reader.take(N=64):
+        waitset.wait(seconds(min(remaining, 0.1) if remaining is not None else 0.1))
+        samples = current["reader"].take(N=64)
+        if watch:
+            discovery.poll()
+            writers = [w for w in discovery.writers_on(dds_topic) if w.type_name == spec.dds_name]
+            if writers:
+                watch = False
+                wanted_qos = reader_qos_for(writers, args.qos, args.durability)
+                if wanted_qos != current["qos"]:
+                    open_reader(wanted_qos)
+        for sample in samples:
             value = registry.to_plain(spec, sample)
             if args.field:
                 value = select_field(value, args.field)
@@ -682,16 +713,14 @@ def cmd_echo(args, registry):
             received += 1
             if wanted is not None and received >= wanted:
                 break
-    if wanted is not None and received < wanted:
+    if received < (wanted or 1):
+        reliability, durability = current["qos"]
         hint = ""
-        if reliability == "reliable" and any(
-                not any(p.startswith("Policy.Reliability.Reliable") for p in ps) for ps in policies):
+        if reliability == "reliable" and any(not is_reliable(w.qos) for w in writers):
             hint = "; a reliable reader never matches a best-effort writer: use --qos best_effort or auto"
         raise UserError("got %d of %d sample(s) on %s [%s] within %.1f s (%d publisher(s) seen; reader %s %s%s)"
-                        % (received, wanted, args.topic, spec.full_name, args.timeout, len(writers), reliability,
-                           durability, hint))
-    if wanted is None and received == 0:
-        raise UserError("no sample on %s within %.1f s" % (args.topic, args.timeout))
+                        % (received, wanted or 1, args.topic, spec.full_name, args.timeout, len(writers),
+                           reliability, durability, hint))
     return 0
 
 
