@@ -27,6 +27,23 @@
 //! every Rust type with [`reflect`] and fails on any difference in field
 //! names, order, types, constants or default values.
 //!
+//! # Example
+//!
+//! ```
+//! use snn_nav_msgs::{RosMessage, from_cdr, sensor_msgs::Range, std_msgs::Header, to_cdr};
+//!
+//! let reading = Range {
+//!     header: Header::new(Default::default(), "ultrasonic_left_link"),
+//!     radiation_type: Range::ULTRASOUND,
+//!     range: f32::INFINITY, // REP-117: nothing in range
+//!     ..Default::default()
+//! };
+//! assert_eq!(Range::dds_type_name(), "sensor_msgs::msg::dds_::Range_");
+//! let bytes = to_cdr(&reading).unwrap(); // what goes on the wire
+//! assert_eq!(from_cdr::<Range>(&bytes).unwrap(), reading);
+//! // With ros2-client: node.create_topic(&name, Range::type_name(), &qos)
+//! ```
+//!
 //! # ROS 2 distribution
 //!
 //! Jazzy and newer. `sensor_msgs/Range` gained a trailing `float32 variance`
