@@ -1,1 +1,54 @@
-//! The robot's 2D world: arena, obstacles, differential drive, ultrasonic and colour sensors, episodes. Pure and deterministic from a seed.
+//! The robot's 2D world: arena, obstacles, differential drive, ultrasonic and
+//! colour sensors, episodes. Pure (no I/O, no threads) and deterministic from
+//! a seed.
+//!
+//! # Frames and units
+//!
+//! SI units throughout (m, s, rad, rad/s). The arena frame (the `odom` frame
+//! of the simulator node) has its origin at the **centre** of the arena, x and
+//! y along its sides, z up; headings are counter-clockwise from +x (REP-103).
+//! The robot frame (`base_link`) is centred on the wheel axle, x forward, y
+//! left. Ranges follow REP-117 (`+inf`: nothing in range, `-inf`: too close).
+//!
+//! # Use
+//!
+//! ```
+//! # fn demo(cfg: &snn_nav_world::WorldConfig) -> Result<(), Box<dyn std::error::Error>> {
+//! use snn_nav_world::{Scenario, WheelSpeeds, World, LEFT};
+//! let scenario = Scenario::generate(cfg, 42)?;
+//! let mut world = World::new(cfg, scenario, 7)?;
+//! world.set_wheel_speeds(WheelSpeeds::new(5.0, 5.5))?;
+//! while world.outcome().is_none() {
+//!     world.advance(10); // 10 ms
+//!     let r = world.sense();
+//!     let _ = (r.ultrasonic[LEFT].range, r.colour[LEFT].intensity);
+//! }
+//! println!("{} after {} s", world.outcome().unwrap(), world.elapsed());
+//! # Ok(()) }
+//! ```
+//!
+//! Every number comes from a [`WorldConfig`] (shipped in
+//! `config/simulator.yaml`); bad input is an error naming its culprit, never
+//! a panic.
+
+// Checks are written `!(value > limit)` on purpose: NaN fails them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod config;
+pub mod error;
+pub mod geometry;
+pub mod kinematics;
+pub mod scenario;
+pub mod sensors;
+mod world;
+
+pub use config::{
+    ArenaConfig, ColourConfig, EpisodeConfig, ObstaclesConfig, PhysicsConfig, RobotConfig,
+    SensorMount, TargetConfig, UltrasonicConfig, WorldConfig,
+};
+pub use error::{CommandError, ConfigError, ScenarioError, WorldError};
+pub use geometry::{Pose2, Rgba, wrap_angle};
+pub use kinematics::{DiffDrive, WheelSpeeds};
+pub use scenario::{Obstacle, Scenario, ScenarioSet, Target};
+pub use sensors::{ColourReading, LEFT, RIGHT, RangeReading, SensorReadings};
+pub use world::{CommandReport, EpisodeStats, GroundTruth, Outcome, World};

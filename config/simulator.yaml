@@ -1,0 +1,69 @@
+# Simulator node parameters (ROS 2 parameter-file format).
+# Units are SI: m, s, rad, rad/s. Frames follow REP-103 (x forward, y left,
+# yaw counter-clockwise). Doubles are written with a decimal point so that
+# ROS 2 types them as double, not integer.
+simulator:
+  ros__parameters:
+    # The world (crate snn-nav-world, struct WorldConfig). Every physical
+    # number of the simulation lives here; the code has no defaults.
+    world:
+      arena:
+        # The arena (= odom) frame has its origin at the arena's centre;
+        # the walls are at x = +-size_x/2, y = +-size_y/2.
+        size_x: 4.0                 # m, inner extent along x
+        size_y: 4.0                 # m, inner extent along y
+      robot:
+        # TurtleBot3 Burger.
+        wheel_radius: 0.033         # m
+        axle_length: 0.160          # m, distance between the wheels
+        footprint_radius: 0.105     # m, circular collision footprint (nav2's robot_radius for the Burger)
+        max_wheel_speed: 6.67       # rad/s, either direction (0.22 m/s at the rim, the Burger's top speed)
+      ultrasonic:
+        # Two HC-SR04-like sonars at the front, looking 0.4 rad (23 deg) outwards.
+        left:
+          x: 0.07                   # m, forward of base_link
+          y: 0.05                   # m, left of base_link
+          yaw: 0.4                  # rad, CCW from forward
+        right:
+          x: 0.07                   # m
+          y: -0.05                  # m
+          yaw: -0.4                 # rad
+        min_range: 0.02             # m, nearer echoes read -inf (REP-117)
+        max_range: 4.0              # m, nothing nearer reads +inf (REP-117)
+        field_of_view: 0.5236       # rad, full cone angle (30 deg: HC-SR04's ~15 deg half-angle)
+        rays: 5                     # count, rays sampling the cone, edges included
+        noise_std: 0.0              # m, std of additive Gaussian range noise (0 = exact)
+      colour:
+        # Two small colour cameras (Pixy-like) at the front, looking 0.35 rad (20 deg) outwards.
+        left:
+          x: 0.08                   # m, forward of base_link
+          y: 0.03                   # m, left of base_link
+          yaw: 0.35                 # rad, CCW from forward
+        right:
+          x: 0.08                   # m
+          y: -0.03                  # m
+          yaw: -0.35                # rad
+        max_range: 3.0              # m, farthest visible distance
+        field_of_view: 1.05         # rad, full horizontal field of view (60 deg)
+        rays: 9                     # count, rays sampling the view for obstacles (sector centres)
+        intensity_noise_std: 0.0    # 1, std of additive Gaussian intensity noise (intensity is in [0, 1])
+      obstacles:
+        count: 3                    # count, obstacles per scenario (the paper's headline setting)
+        min_side: 0.2               # m, smallest side length
+        max_side: 0.6               # m, largest side length
+        random_yaw: true            # bool, random yaw in [-pi/2, pi/2) (false: axis-aligned)
+        min_gap: 0.3                # m, smallest obstacle-obstacle distance (> robot diameter: always passable)
+        wall_margin: 0.3            # m, smallest obstacle-wall distance
+        colour: { r: 0.1, g: 0.3, b: 0.9, a: 1.0 }   # 1 (each component in [0, 1]), blue
+      target:
+        radius: 0.1                 # m, target disc radius
+        clearance: 0.15             # m, smallest distance from the disc's edge to an obstacle or wall
+        colour: { r: 0.9, g: 0.1, b: 0.1, a: 1.0 }   # 1 (each component in [0, 1]), red
+      episode:
+        target_reached_distance: 0.15   # m, robot centre to target centre distance that counts as reached
+        timeout: 60.0                   # s, episode length before it ends as timed out
+        min_start_target_distance: 1.5  # m, smallest start-to-target distance of a generated scenario
+        start_clearance: 0.1            # m, smallest distance from the start footprint to an obstacle or wall
+        placement_attempts: 1000        # count, random tries per obstacle, target and start before giving up
+      physics:
+        dt: 0.001                   # s, physics step

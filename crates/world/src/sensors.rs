@@ -1,0 +1,375 @@
+//! Ultrasonic and colour sensors.
+//!
+//! Each sensor sits at a fixed mount on the robot (`x`, `y`, `yaw` in
+//! `base_link`). Its view is sampled by rays cast against the obstacles with
+//! parry2d's local ray casts on cuboids (in each obstacle's own frame) and,
+//! for ultrasound, against the arena walls (an exact slab test: the ray's
+//! exit from the arena rectangle). Before casting, obstacles whose
+//! circumscribed circle cannot meet the sensor's cone within its range are
+//! skipped (a conservative test, so nothing visible is ever skipped).
+
+use nalgebra::{Point2, Vector2};
+use parry2d_f64::query::{Ray, RayCast};
+
+use crate::config::SensorMount;
+use crate::geometry::{Body, Bounds, Rect, Rgba};
+
+/// Index of the left sensor in [`SensorReadings`] arrays.
+pub const LEFT: usize = 0;
+/// Index of the right sensor in [`SensorReadings`] arrays.
+pub const RIGHT: usize = 1;
+
+/// One ultrasonic range reading, shaped like `sensor_msgs/msg/Range`
+/// (`radiation_type = ULTRASOUND`). `f32` because that message is `f32`: the
+/// in-process experiment and the DDS one see bit-identical values.
+///
+/// `range` follows REP-117: the distance (m) from the sensor to the nearest
+/// echo among its rays; `+inf` when nothing is nearer than `max_range`;
+/// `-inf` when the echo (after noise, if configured) is nearer than
+/// `min_range`. Ray discretisation: a flat face perpendicular to the sensor
+/// axis reads its exact distance (the middle ray, with an odd ray count,
+/// hits it first); in general the reading is the nearest of the sampled
+/// rays, so an object between two rays can be missed or read slightly long.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeReading {
+    /// Range, m (or ±inf, REP-117).
+    pub range: f32,
+    /// `ultrasonic.min_range`, m.
+    pub min_range: f32,
+    /// `ultrasonic.max_range`, m.
+    pub max_range: f32,
+    /// `ultrasonic.field_of_view`, rad (full cone angle).
+    pub field_of_view: f32,
+}
+
+/// One colour-sensor reading: the colour of the most salient visible object.
+///
+/// The sensor sees the target and the obstacles within `colour.max_range` and
+/// its field of view; obstacles occlude (the target does not: it is a marker
+/// on the floor of the arena, and walls have no colour). Salience is
+///
+/// `s = (1 − d / max_range) · (1 − |φ| / (field_of_view / 2))`
+///
+/// where, for the target, d is the distance from the sensor to the target's
+/// centre and φ that centre's bearing from the sensor axis (the target is
+/// seen when its centre is in range and in view and the straight line to
+/// it crosses no obstacle); for an obstacle, d and φ are those of the
+/// nearest hit along each of the `colour.rays` rays (at the centres of equal
+/// sectors of the view), the best ray counting. `intensity` is the largest
+/// salience (ties go to the target), in [0, 1], plus Gaussian noise of
+/// `colour.intensity_noise_std` if configured (clipped to [0, 1]). When
+/// nothing is seen, `colour` is [`Rgba::NONE`] (a = 0) and `intensity` is 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColourReading {
+    /// Colour of the most salient object, or [`Rgba::NONE`].
+    pub colour: Rgba,
+    /// Salience of that object, in [0, 1].
+    pub intensity: f32,
+}
+
+impl ColourReading {
+    /// Nothing seen.
+    pub const NONE: ColourReading = ColourReading {
+        colour: Rgba::NONE,
+        intensity: 0.0,
+    };
+
+    /// Whether something was seen.
+    pub fn sees_something(&self) -> bool {
+        self.colour.a > 0.0
+    }
+}
+
+/// All sensor readings at one instant. Index [`LEFT`] = 0, [`RIGHT`] = 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorReadings {
+    /// Left and right ultrasonic ranges.
+    pub ultrasonic: [RangeReading; 2],
+    /// Left and right colour readings.
+    pub colour: [ColourReading; 2],
+}
+
+/// One ray of a sensor, relative to its axis.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RayDir {
+    pub cos: f64,
+    pub sin: f64,
+    /// 1 − |φ| / (fov/2): the angular factor of the salience.
+    pub weight: f64,
+}
+
+/// Precomputed geometry of one sensor.
+#[derive(Debug, Clone)]
+pub(crate) struct SensorGeom {
+    pub mx: f64,
+    pub my: f64,
+    pub mc: f64,
+    pub ms: f64,
+    pub cos_half: f64,
+    pub sin_half: f64,
+    pub half_fov: f64,
+    pub range: f64,
+    pub rays: Vec<RayDir>,
+}
+
+/// How the rays sample the field of view.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum RayLayout {
+    /// From −fov/2 to +fov/2, edges included (one ray: on the axis).
+    EdgesIncluded,
+    /// At the centres of `n` equal sectors.
+    SectorCentres,
+}
+
+impl SensorGeom {
+    pub fn new(m: &SensorMount, fov: f64, range: f64, n: u32, layout: RayLayout) -> Self {
+        let half = 0.5 * fov;
+        let n = n.max(1);
+        let rays = (0..n)
+            .map(|i| {
+                let phi = match layout {
+                    RayLayout::EdgesIncluded if n == 1 => 0.0,
+                    RayLayout::EdgesIncluded => -half + fov * f64::from(i) / f64::from(n - 1),
+                    RayLayout::SectorCentres => -half + fov * (f64::from(i) + 0.5) / f64::from(n),
+                };
+                let (sin, cos) = phi.sin_cos();
+                RayDir {
+                    cos,
+                    sin,
+                    weight: (1.0 - phi.abs() / half).clamp(0.0, 1.0),
+                }
+            })
+            .collect();
+        let (ms, mc) = m.yaw.sin_cos();
+        let (sin_half, cos_half) = half.sin_cos();
+        SensorGeom {
+            mx: m.x,
+            my: m.y,
+            mc,
+            ms,
+            cos_half,
+            sin_half,
+            half_fov: half,
+            range,
+            rays,
+        }
+    }
+
+    /// Sensor origin and unit axis in the world, for a robot at (x, y) with
+    /// heading cos/sin (c, s).
+    #[inline]
+    pub fn frame(&self, x: f64, y: f64, c: f64, s: f64) -> (f64, f64, f64, f64) {
+        (
+            x + c * self.mx - s * self.my,
+            y + s * self.mx + c * self.my,
+            c * self.mc - s * self.ms,
+            s * self.mc + c * self.ms,
+        )
+    }
+
+    /// Whether the rectangle's circumscribed circle meets this sensor's cone
+    /// within its range (conservative).
+    #[inline]
+    pub fn may_see(&self, ox: f64, oy: f64, ax: f64, ay: f64, r: &Rect) -> bool {
+        let dx = r.cx - ox;
+        let dy = r.cy - oy;
+        let rho = r.radius;
+        let d2 = dx * dx + dy * dy;
+        let reach = self.range + rho;
+        if d2 > reach * reach {
+            return false;
+        }
+        if d2 <= rho * rho {
+            return true;
+        }
+        // Centre in the sensor frame, folded onto the left half-plane.
+        let fwd = dx * ax + dy * ay;
+        let lat = (ax * dy - ay * dx).abs();
+        // Inside the wedge?
+        let cross = fwd * self.sin_half - lat * self.cos_half;
+        if cross >= 0.0 {
+            return true;
+        }
+        // Otherwise: distance to the wedge's boundary ray.
+        let proj = fwd * self.cos_half + lat * self.sin_half;
+        proj > 0.0 && -cross <= rho
+    }
+}
+
+#[inline]
+fn rotate(ax: f64, ay: f64, r: &RayDir) -> (f64, f64) {
+    (ax * r.cos - ay * r.sin, ay * r.cos + ax * r.sin)
+}
+
+#[inline]
+fn cast(rect: &Rect, lx: f64, ly: f64, dx: f64, dy: f64, max: f64) -> Option<f64> {
+    let ray = Ray::new(Point2::new(lx, ly), Vector2::new(dx, dy));
+    rect.cuboid.cast_local_ray(&ray, max, true)
+}
+
+/// Distance along a unit ray from a point inside the arena to the walls.
+#[inline]
+fn wall_exit(b: &Bounds, ox: f64, oy: f64, dx: f64, dy: f64) -> f64 {
+    let tx = if dx > 0.0 {
+        (b.hx - ox) / dx
+    } else if dx < 0.0 {
+        (-b.hx - ox) / dx
+    } else {
+        f64::INFINITY
+    };
+    let ty = if dy > 0.0 {
+        (b.hy - oy) / dy
+    } else if dy < 0.0 {
+        (-b.hy - oy) / dy
+    } else {
+        f64::INFINITY
+    };
+    tx.min(ty)
+}
+
+/// Nearest echo (m) of an ultrasonic sensor, or `None` when nothing is
+/// nearer than its range.
+pub(crate) fn nearest_echo(
+    g: &SensorGeom,
+    bounds: &Bounds,
+    bodies: &[Body],
+    x: f64,
+    y: f64,
+    c: f64,
+    s: f64,
+) -> Option<f64> {
+    let (ox, oy, ax, ay) = g.frame(x, y, c, s);
+    if !(ox.abs() < bounds.hx && oy.abs() < bounds.hy) {
+        // The sensor is in (or beyond) a wall: only possible after a collision.
+        return Some(0.0);
+    }
+    let mut best = g.range;
+    let mut hit = false;
+    for r in &g.rays {
+        let (dx, dy) = rotate(ax, ay, r);
+        let t = wall_exit(bounds, ox, oy, dx, dy);
+        if t < best {
+            best = t;
+            hit = true;
+        }
+    }
+    for b in bodies {
+        let rect = &b.rect;
+        if !g.may_see(ox, oy, ax, ay, rect) {
+            continue;
+        }
+        let (lx, ly) = rect.to_local(ox, oy);
+        let (lax, lay) = rect.dir_to_local(ax, ay);
+        for r in &g.rays {
+            let (dx, dy) = rotate(lax, lay, r);
+            if let Some(t) = cast(rect, lx, ly, dx, dy, best)
+                && t < best
+            {
+                best = t;
+                hit = true;
+            }
+        }
+    }
+    hit.then_some(best)
+}
+
+/// An obstacle that may be in a colour sensor's view, in its own frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LocalView {
+    index: usize,
+    lx: f64,
+    ly: f64,
+    lax: f64,
+    lay: f64,
+}
+
+/// Most salient object of a colour sensor: (colour, salience), or `None`.
+/// `scratch` is reused storage (no allocation once it has grown to the
+/// number of obstacles).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn most_salient(
+    g: &SensorGeom,
+    bodies: &[Body],
+    target: [f64; 2],
+    target_colour: Rgba,
+    scratch: &mut Vec<LocalView>,
+    x: f64,
+    y: f64,
+    c: f64,
+    s: f64,
+) -> Option<(Rgba, f64)> {
+    let (ox, oy, ax, ay) = g.frame(x, y, c, s);
+    let range = g.range;
+    scratch.clear();
+    for (index, b) in bodies.iter().enumerate() {
+        let rect = &b.rect;
+        if g.may_see(ox, oy, ax, ay, rect) {
+            let (lx, ly) = rect.to_local(ox, oy);
+            let (lax, lay) = rect.dir_to_local(ax, ay);
+            scratch.push(LocalView {
+                index,
+                lx,
+                ly,
+                lax,
+                lay,
+            });
+        }
+    }
+
+    let mut best: Option<(Rgba, f64)> = None;
+    let mut best_sal = 0.0;
+    if !scratch.is_empty() {
+        for r in &g.rays {
+            if r.weight <= 0.0 {
+                continue;
+            }
+            let mut tmin = range;
+            let mut seen = None;
+            for v in scratch.iter() {
+                let rect = &bodies[v.index].rect;
+                let (dx, dy) = rotate(v.lax, v.lay, r);
+                if let Some(t) = cast(rect, v.lx, v.ly, dx, dy, tmin)
+                    && t < tmin
+                {
+                    tmin = t;
+                    seen = Some(v.index);
+                }
+            }
+            if let Some(i) = seen {
+                let sal = (1.0 - tmin / range) * r.weight;
+                if sal > best_sal {
+                    best_sal = sal;
+                    best = Some((bodies[i].colour, sal));
+                }
+            }
+        }
+    }
+
+    // The target: seen if its centre is in range and view and not occluded.
+    let dx = target[0] - ox;
+    let dy = target[1] - oy;
+    let d2 = dx * dx + dy * dy;
+    if d2 <= range * range {
+        let fwd = dx * ax + dy * ay;
+        let left = ax * dy - ay * dx;
+        let bearing = left.atan2(fwd);
+        if bearing.abs() <= g.half_fov {
+            let d = d2.sqrt();
+            let sal = (1.0 - d / range) * (1.0 - bearing.abs() / g.half_fov);
+            if sal > 0.0 && sal >= best_sal {
+                // Any occluder meets the segment to the target, which lies in
+                // the cone within range: it is among the candidates.
+                let occluded = d > 0.0
+                    && scratch.iter().any(|v| {
+                        let rect = &bodies[v.index].rect;
+                        let (ldx, ldy) = rect.dir_to_local(dx / d, dy / d);
+                        cast(rect, v.lx, v.ly, ldx, ldy, d).is_some()
+                    });
+                if !occluded {
+                    best = Some((target_colour, sal));
+                }
+            }
+        }
+    }
+    best
+}
