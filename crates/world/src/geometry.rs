@@ -3,7 +3,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use nalgebra::{Isometry2, Vector2};
+use nalgebra::Vector2;
 use parry2d_f64::shape::Cuboid;
 use serde::{Deserialize, Serialize};
 
@@ -199,20 +199,54 @@ impl Rect {
         (c * self.hx + s * self.hy, s * self.hx + c * self.hy)
     }
 
-    fn isometry(&self) -> Isometry2<f64> {
-        Isometry2::new(Vector2::new(self.cx, self.cy), self.s.atan2(self.c))
+    /// The four corners in the world.
+    fn corners(&self) -> [(f64, f64); 4] {
+        [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)].map(|(sx, sy)| {
+            let (lx, ly) = (sx * self.hx, sy * self.hy);
+            (
+                self.cx + self.c * lx - self.s * ly,
+                self.cy + self.s * lx + self.c * ly,
+            )
+        })
     }
 
-    /// Distance between two rectangles (0 when they touch or overlap).
+    /// Distance from a point to the rectangle (0 inside).
+    fn point_distance(&self, x: f64, y: f64) -> f64 {
+        self.signed_distance(x, y).max(0.0)
+    }
+
+    /// Whether one of this rectangle's axes separates it from `other`.
+    fn separates(&self, other: &Rect) -> bool {
+        [(self.c, self.s, self.hx), (-self.s, self.c, self.hy)]
+            .iter()
+            .any(|&(nx, ny, h)| {
+                let centre = (other.cx - self.cx) * nx + (other.cy - self.cy) * ny;
+                let (ox, oy) = (other.c * nx + other.s * ny, -other.s * nx + other.c * ny);
+                let reach = other.hx * ox.abs() + other.hy * oy.abs();
+                centre.abs() > h + reach
+            })
+    }
+
+    /// Exact distance between two rectangles (0 when they touch or overlap).
+    ///
+    /// Separating-axis test on the four edge normals; when separated, the
+    /// distance of two convex polygons is attained at a vertex of one of
+    /// them. (parry2d 0.25's cuboid-cuboid `query::distance` is not used: it
+    /// overestimates some gaps, dimforge/parry#431.)
     pub fn distance_to(&self, other: &Rect) -> f64 {
-        // Cuboid-cuboid is always supported; be conservative regardless.
-        parry2d_f64::query::distance(
-            &self.isometry(),
-            &self.cuboid,
-            &other.isometry(),
-            &other.cuboid,
-        )
-        .unwrap_or(0.0)
+        if !(self.separates(other) || other.separates(self)) {
+            return 0.0;
+        }
+        let a = self
+            .corners()
+            .iter()
+            .map(|&(x, y)| other.point_distance(x, y))
+            .fold(f64::INFINITY, f64::min);
+        other
+            .corners()
+            .iter()
+            .map(|&(x, y)| self.point_distance(x, y))
+            .fold(a, f64::min)
     }
 
     /// Whether the two rectangles are disjoint and at least `gap` apart
@@ -254,5 +288,82 @@ impl Body {
             contact_reach2: reach * reach,
             colour: o.colour,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rectangle_distance_is_symmetric_and_exact() {
+        // The case that parry2d 0.25 gets wrong (0.374 one way, 0.248 the other).
+        let a = Rect::new(
+            [-0.48887502329071264, 0.6972771462717751],
+            [0.19818607771023408, 0.2543569655063082],
+            0.0,
+        );
+        let b = Rect::new(
+            [0.18842868923627187, 1.0124213773728874],
+            [0.23067376097624598, 0.21849815335494213],
+            0.0,
+        );
+        let gap = (b.cx - a.cx) - a.hx - b.hx;
+        assert!((a.distance_to(&b) - gap).abs() < 1e-15);
+        assert!((b.distance_to(&a) - gap).abs() < 1e-15);
+        // Corner to corner, rotated.
+        let c = Rect::new([0.0, 0.0], [1.0, 1.0], 0.0);
+        let d = Rect::new(
+            [3.0 + 2f64.sqrt(), 3.0],
+            [1.0, 1.0],
+            std::f64::consts::FRAC_PI_4,
+        );
+        let expect = (3.0 - 1.0f64).hypot(2.0) - 0.0; // corner (1,1) to left corner (3, 3)
+        assert!(
+            (c.distance_to(&d) - expect).abs() < 1e-12,
+            "{}",
+            c.distance_to(&d)
+        );
+        // Crossing (plus sign): no vertex inside the other, still overlapping.
+        let h = Rect::new([0.0, 0.0], [2.0, 0.1], 0.0);
+        let v = Rect::new([0.0, 0.0], [0.1, 2.0], 0.0);
+        assert_eq!(h.distance_to(&v), 0.0);
+        assert!(!h.gap_at_least(&v, 0.0));
+    }
+
+    #[test]
+    fn disc_contact_matches_signed_distance() {
+        let r = Rect::new([0.3, -0.2], [0.4, 0.1], 0.7);
+        let fr = 0.105;
+        let reach2 = (r.radius + fr).powi(2);
+        let mut n = 0;
+        for i in 0..200 {
+            for j in 0..200 {
+                let x = -1.0 + 0.01 * f64::from(i);
+                let y = -1.2 + 0.01 * f64::from(j);
+                let d = r.signed_distance(x, y) - fr;
+                if d.abs() < 1e-9 {
+                    continue;
+                }
+                assert_eq!(
+                    r.touches_disc(x, y, fr, fr * fr, reach2),
+                    d < 0.0,
+                    "{x} {y}"
+                );
+                n += usize::from(d < 0.0);
+            }
+        }
+        assert!(n > 100);
+    }
+
+    #[test]
+    fn wrap_angle_range() {
+        for a in [-10.0, -PI, -3.0, 0.0, 3.0, PI, 4.0, 1e6, -1e6] {
+            let w = wrap_angle(a);
+            assert!(w > -PI && w <= PI, "{a} -> {w}");
+            assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-9);
+        }
+        assert_eq!(wrap_angle(-PI), PI);
+        assert!(wrap_angle(f64::NAN).is_nan());
     }
 }
