@@ -74,7 +74,7 @@ impl DiffDrive {
     /// from `pose`, on the exact arc. The returned heading is wrapped to (−π, π].
     pub fn integrate(&self, pose: Pose2, w: WheelSpeeds, t: f64) -> Pose2 {
         let (v, omega) = self.body_twist(w);
-        let (dx, dy, dtheta) = arc_step(v, omega, t);
+        let (dx, dy, dtheta, _, _) = arc_step(v, omega, t);
         let (s, c) = pose.theta.sin_cos();
         Pose2 {
             x: pose.x + c * dx - s * dy,
@@ -84,13 +84,14 @@ impl DiffDrive {
     }
 }
 
-/// Displacement (dx, dy) in the frame of the starting pose, and heading
-/// change, of an exact arc at twist (v, ω) for time t.
+/// Displacement (dx, dy) in the frame of the starting pose, heading change,
+/// and sin/cos of half the heading change, of an exact arc at twist (v, ω)
+/// for time t.
 #[inline]
-pub(crate) fn arc_step(v: f64, omega: f64, t: f64) -> (f64, f64, f64) {
+pub(crate) fn arc_step(v: f64, omega: f64, t: f64) -> (f64, f64, f64, f64, f64) {
     let dtheta = omega * t;
     let h = 0.5 * dtheta;
     let (sh, ch) = h.sin_cos();
     let chord = v * t * sinc(h);
-    (chord * ch, chord * sh, dtheta)
+    (chord * ch, chord * sh, dtheta, sh, ch)
 }

@@ -157,7 +157,10 @@ impl Scenario {
         for _ in 0..attempts {
             let x = uniform(&mut rng, -(b.hx - t_reach), b.hx - t_reach);
             let y = uniform(&mut rng, -(b.hy - t_reach), b.hy - t_reach);
-            if rects.iter().all(|r| r.signed_distance(x, y) >= t_reach) {
+            if rects.iter().all(|r| {
+                let d = r.signed_distance(x, y);
+                d >= t_reach && d > tc.radius
+            }) {
                 target = Some(Target {
                     position: [x, y],
                     radius: tc.radius,
@@ -183,7 +186,14 @@ impl Scenario {
             let y = uniform(&mut rng, -(b.hy - s_reach), b.hy - s_reach);
             let theta = wrap_angle(uniform(&mut rng, -PI, PI));
             let far = (x - tx).powi(2) + (y - ty).powi(2) >= min_d2;
-            if far && rects.iter().all(|r| r.signed_distance(x, y) >= s_reach) {
+            // Strictly clear even with a zero start_clearance (touching is contact).
+            let fr = cfg.robot.footprint_radius;
+            let clear = b.wall_distance(x, y) > fr
+                && rects.iter().all(|r| {
+                    let d = r.signed_distance(x, y);
+                    d >= s_reach && d > fr
+                });
+            if far && clear {
                 start = Some(Pose2 { x, y, theta });
                 break;
             }

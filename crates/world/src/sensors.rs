@@ -373,3 +373,79 @@ pub(crate) fn most_salient(
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SensorMount;
+    use rand::{Rng, SeedableRng};
+    use rand_xoshiro::Xoshiro256PlusPlus;
+
+    /// The cone culling never drops a rectangle that a dense fan of rays hits.
+    #[test]
+    fn culling_is_conservative() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        let mut kept_and_hit = 0;
+        for _ in 0..20_000 {
+            let fov = rng.random_range(0.05..std::f64::consts::PI);
+            let range = rng.random_range(0.2..4.0);
+            let g = SensorGeom::new(
+                &SensorMount {
+                    x: 0.0,
+                    y: 0.0,
+                    yaw: 0.0,
+                },
+                fov,
+                range,
+                1,
+                RayLayout::EdgesIncluded,
+            );
+            let rect = Rect::new(
+                [rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0)],
+                [rng.random_range(0.01..0.5), rng.random_range(0.01..0.5)],
+                rng.random_range(-3.0..3.0),
+            );
+            let yaw: f64 = rng.random_range(-3.2..3.2);
+            let (ox, oy) = (rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+            let (ay, ax) = yaw.sin_cos();
+            let (lx, ly) = rect.to_local(ox, oy);
+            let hit = (0..=400).any(|i| {
+                let phi = -0.5 * fov + fov * f64::from(i) / 400.0;
+                let (s, c) = (yaw + phi).sin_cos();
+                let (dx, dy) = rect.dir_to_local(c, s);
+                cast(&rect, lx, ly, dx, dy, range).is_some()
+            });
+            let kept = g.may_see(ox, oy, ax, ay, &rect);
+            if hit {
+                assert!(
+                    kept,
+                    "culled a visible rectangle: {rect:?} from ({ox}, {oy}) yaw {yaw}"
+                );
+                kept_and_hit += 1;
+            }
+        }
+        assert!(kept_and_hit > 1000, "{kept_and_hit}");
+    }
+
+    #[test]
+    fn ray_layouts() {
+        let m = SensorMount {
+            x: 0.0,
+            y: 0.0,
+            yaw: 0.0,
+        };
+        let g = SensorGeom::new(&m, 1.0, 1.0, 5, RayLayout::EdgesIncluded);
+        let angles: Vec<f64> = g.rays.iter().map(|r| r.sin.atan2(r.cos)).collect();
+        for (a, e) in angles.iter().zip([-0.5, -0.25, 0.0, 0.25, 0.5]) {
+            assert!((a - e).abs() < 1e-12);
+        }
+        let g = SensorGeom::new(&m, 1.0, 1.0, 1, RayLayout::EdgesIncluded);
+        assert_eq!(g.rays[0].sin, 0.0);
+        let g = SensorGeom::new(&m, 1.0, 1.0, 4, RayLayout::SectorCentres);
+        let angles: Vec<f64> = g.rays.iter().map(|r| r.sin.atan2(r.cos)).collect();
+        for (a, e) in angles.iter().zip([-0.375, -0.125, 0.125, 0.375]) {
+            assert!((a - e).abs() < 1e-12);
+        }
+        assert!((g.rays[1].weight - 0.75).abs() < 1e-12);
+    }
+}

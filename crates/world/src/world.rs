@@ -279,8 +279,7 @@ impl World {
         };
         self.wheels = w;
         let (v, omega) = self.drive.body_twist(w);
-        let (dx, dy, dtheta) = arc_step(v, omega, self.dt);
-        let (sh, ch) = (0.5 * dtheta).sin_cos();
+        let (dx, dy, dtheta, sh, ch) = arc_step(v, omega, self.dt);
         self.step_dx = dx;
         self.step_dy = dy;
         self.step_dtheta = dtheta;

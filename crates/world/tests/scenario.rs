@@ -256,7 +256,8 @@ fn invalid(mutate: impl FnOnce(&mut Scenario)) -> String {
 
 #[test]
 fn validate_names_the_culprit() {
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut Scenario)>)> = vec![
+    type Mutation = Box<dyn FnOnce(&mut Scenario)>;
+    let cases: Vec<(&str, Mutation)> = vec![
         (
             "scenario.obstacles[1].center[0] must be finite",
             Box::new(|s| s.obstacles[1].center[0] = f64::NAN),
