@@ -15,8 +15,10 @@ fn shipped_config() -> WorldConfig {
     serde_yaml_ng::from_value(world).expect("world config")
 }
 
-/// A robot on a wide left arc; on an outcome the episode restarts from the
-/// same scenario (the reset is part of the measured cost).
+/// A robot circling left (radius 0.4 m) through scenario 7, where that
+/// circle touches nothing and the colour sensors see the target or an
+/// obstacle about 60 % of the time; episodes end by timeout (60 s) and
+/// restart from the same scenario (the reset is part of the measured cost).
 struct Driver {
     world: World,
     scenario: Scenario,
@@ -29,13 +31,13 @@ struct Driver {
 impl Driver {
     fn new(vary: bool) -> Self {
         let cfg = shipped_config();
-        let scenario = Scenario::generate(&cfg, 2024).expect("scenario");
+        let scenario = Scenario::generate(&cfg, 7).expect("scenario");
         assert_eq!(scenario.obstacles.len(), 3);
         let world = World::new(&cfg, scenario.clone(), 1).expect("world");
         Driver {
             world,
             scenario,
-            wheels: WheelSpeeds::new(5.0, 5.6),
+            wheels: WheelSpeeds::new(4.0, 6.0),
             vary,
             tick: 0,
             episodes: 0,

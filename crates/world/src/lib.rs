@@ -30,6 +30,34 @@
 //! Every number comes from a [`WorldConfig`] (shipped in
 //! `config/simulator.yaml`); bad input is an error naming its culprit, never
 //! a panic.
+//!
+//! # Model
+//!
+//! - **Robot**: differential drive with a circular footprint centred on the
+//!   axle midpoint. Each step of `physics.dt` follows the exact arc of the
+//!   current wheel speeds ([`kinematics`]). Commands over
+//!   `robot.max_wheel_speed` are scaled down uniformly (both wheels by one
+//!   factor), keeping the path's curvature; NaN/inf commands are refused and
+//!   stop the robot.
+//! - **Episode**: after each step, in this order: footprint touching an
+//!   obstacle or wall → [`Outcome::Collided`]; robot centre within
+//!   `episode.target_reached_distance` of the target centre →
+//!   [`Outcome::Reached`]; `episode.timeout` elapsed → [`Outcome::TimedOut`].
+//!   Then the world is frozen (stopped, no time passes).
+//! - **Obstacles**: static rotated rectangles. Collision is an analytic
+//!   disc-rectangle test; the target is a marker (no collision, no echo, no
+//!   occlusion).
+//! - **Ultrasonic** ([`RangeReading`]): nearest echo of `ultrasonic.rays`
+//!   rays in the cone, against obstacles (parry2d ray casts) and walls;
+//!   REP-117 `±inf`.
+//! - **Colour** ([`ColourReading`]): the most salient of the target and the
+//!   obstacles in view, occluded by obstacles; walls have no colour.
+//! - **Noise**: optional Gaussian noise from the world's own Xoshiro256++
+//!   (seeded by `noise_seed`), one draw per noisy sensor per
+//!   [`World::sense`], so the stream does not depend on the scene.
+//! - **Scenarios** ([`Scenario::generate`]): random non-overlapping
+//!   obstacles, target and start, bounded attempts; saved and replayed bit
+//!   for bit as JSON.
 
 // Checks are written `!(value > limit)` on purpose: NaN fails them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -201,30 +201,51 @@ fn rotate(ax: f64, ay: f64, r: &RayDir) -> (f64, f64) {
     (ax * r.cos - ay * r.sin, ay * r.cos + ax * r.sin)
 }
 
+/// Whether the segment from (lx, ly) along the unit direction (dx, dy), of
+/// length `len`, meets the box |x| <= hx, |y| <= hy (separating-axis test,
+/// no division).
+#[inline]
+fn segment_meets_box(lx: f64, ly: f64, dx: f64, dy: f64, len: f64, hx: f64, hy: f64) -> bool {
+    let half = 0.5 * len;
+    let mx = lx + dx * half;
+    let my = ly + dy * half;
+    let ex = (dx * half).abs();
+    let ey = (dy * half).abs();
+    mx.abs() <= hx + ex
+        && my.abs() <= hy + ey
+        && (mx * dy - my * dx).abs() <= hx * dy.abs() + hy * dx.abs()
+}
+
+/// Distance along a unit ray (in the rectangle's frame) to the rectangle,
+/// if within `max`: a cheap exact overlap test first, then parry2d's local
+/// ray cast on the cuboid for the distance (0 when starting inside).
 #[inline]
 fn cast(rect: &Rect, lx: f64, ly: f64, dx: f64, dy: f64, max: f64) -> Option<f64> {
+    // A little slack so that rounding in the prefilter never hides a hit
+    // that parry would report.
+    let slack = 1e-9 * (1.0 + max);
+    if !segment_meets_box(lx, ly, dx, dy, max, rect.hx + slack, rect.hy + slack) {
+        return None;
+    }
     let ray = Ray::new(Point2::new(lx, ly), Vector2::new(dx, dy));
     rect.cuboid.cast_local_ray(&ray, max, true)
 }
 
-/// Distance along a unit ray from a point inside the arena to the walls.
+/// Distance along a unit ray from a point inside the arena to the walls, if
+/// less than `max` (one division at most).
 #[inline]
-fn wall_exit(b: &Bounds, ox: f64, oy: f64, dx: f64, dy: f64) -> f64 {
-    let tx = if dx > 0.0 {
-        (b.hx - ox) / dx
-    } else if dx < 0.0 {
-        (-b.hx - ox) / dx
+fn wall_exit(b: &Bounds, ox: f64, oy: f64, dx: f64, dy: f64, max: f64) -> Option<f64> {
+    // Distances to the walls ahead along each axis (>= 0 inside the arena).
+    let nx = if dx >= 0.0 { b.hx - ox } else { b.hx + ox };
+    let ny = if dy >= 0.0 { b.hy - oy } else { b.hy + oy };
+    let (ax, ay) = (dx.abs(), dy.abs());
+    // The x wall comes first iff nx / ax < ny / ay.
+    let (n, a) = if nx * ay < ny * ax {
+        (nx, ax)
     } else {
-        f64::INFINITY
+        (ny, ay)
     };
-    let ty = if dy > 0.0 {
-        (b.hy - oy) / dy
-    } else if dy < 0.0 {
-        (-b.hy - oy) / dy
-    } else {
-        f64::INFINITY
-    };
-    tx.min(ty)
+    (n < max * a).then(|| n / a)
 }
 
 /// Nearest echo (m) of an ultrasonic sensor, or `None` when nothing is
@@ -247,8 +268,9 @@ pub(crate) fn nearest_echo(
     let mut hit = false;
     for r in &g.rays {
         let (dx, dy) = rotate(ax, ay, r);
-        let t = wall_exit(bounds, ox, oy, dx, dy);
-        if t < best {
+        if let Some(t) = wall_exit(bounds, ox, oy, dx, dy, best)
+            && t < best
+        {
             best = t;
             hit = true;
         }
@@ -318,12 +340,52 @@ pub(crate) fn most_salient(
 
     let mut best: Option<(Rgba, f64)> = None;
     let mut best_sal = 0.0;
+
+    // The target first: seen if its centre is in range and view and not
+    // occluded. Its salience then bounds the obstacle search below.
+    let dx = target[0] - ox;
+    let dy = target[1] - oy;
+    let d2 = dx * dx + dy * dy;
+    if d2 <= range * range {
+        let fwd = dx * ax + dy * ay;
+        let left = ax * dy - ay * dx;
+        // In the view wedge (no trigonometry), with a little slack; the
+        // exact test on the bearing follows.
+        let in_wedge = fwd * g.sin_half - left.abs() * g.cos_half >= -1e-12 * (1.0 + d2);
+        let bearing = if in_wedge {
+            left.atan2(fwd)
+        } else {
+            f64::INFINITY
+        };
+        if bearing.abs() <= g.half_fov {
+            let d = d2.sqrt();
+            let sal = (1.0 - d / range) * (1.0 - bearing.abs() / g.half_fov);
+            if sal > 0.0 {
+                // Any occluder meets the segment to the target, which lies in
+                // the cone within range: it is among the candidates.
+                let occluded = d > 0.0
+                    && scratch.iter().any(|v| {
+                        let rect = &bodies[v.index].rect;
+                        let (ldx, ldy) = rect.dir_to_local(dx / d, dy / d);
+                        cast(rect, v.lx, v.ly, ldx, ldy, d).is_some()
+                    });
+                if !occluded {
+                    best = Some((target_colour, sal));
+                    best_sal = sal;
+                }
+            }
+        }
+    }
+
+    // Obstacles along each ray; an obstacle must be strictly more salient
+    // than the best so far (ties go to the target), i.e. nearer than
+    // range * (1 - best / weight) along a ray of angular weight `weight`.
     if !scratch.is_empty() {
         for r in &g.rays {
-            if r.weight <= 0.0 {
+            if r.weight <= best_sal {
                 continue;
             }
-            let mut tmin = range;
+            let mut tmin = range * (1.0 - best_sal / r.weight);
             let mut seen = None;
             for v in scratch.iter() {
                 let rect = &bodies[v.index].rect;
@@ -340,33 +402,6 @@ pub(crate) fn most_salient(
                 if sal > best_sal {
                     best_sal = sal;
                     best = Some((bodies[i].colour, sal));
-                }
-            }
-        }
-    }
-
-    // The target: seen if its centre is in range and view and not occluded.
-    let dx = target[0] - ox;
-    let dy = target[1] - oy;
-    let d2 = dx * dx + dy * dy;
-    if d2 <= range * range {
-        let fwd = dx * ax + dy * ay;
-        let left = ax * dy - ay * dx;
-        let bearing = left.atan2(fwd);
-        if bearing.abs() <= g.half_fov {
-            let d = d2.sqrt();
-            let sal = (1.0 - d / range) * (1.0 - bearing.abs() / g.half_fov);
-            if sal > 0.0 && sal >= best_sal {
-                // Any occluder meets the segment to the target, which lies in
-                // the cone within range: it is among the candidates.
-                let occluded = d > 0.0
-                    && scratch.iter().any(|v| {
-                        let rect = &bodies[v.index].rect;
-                        let (ldx, ldy) = rect.dir_to_local(dx / d, dy / d);
-                        cast(rect, v.lx, v.ly, ldx, ldy, d).is_some()
-                    });
-                if !occluded {
-                    best = Some((target_colour, sal));
                 }
             }
         }

@@ -138,6 +138,10 @@ pub struct World {
     s: f64,
     wheels: WheelSpeeds,
     translating: bool,
+    /// Steps that certainly cannot bring contact or the target within reach
+    /// (the robot moves at most `step_len` per step); the exact tests are
+    /// skipped for them.
+    safe_steps: u64,
     step_dx: f64,
     step_dy: f64,
     step_c: f64,
@@ -221,6 +225,7 @@ impl World {
             s: 0.0,
             wheels: WheelSpeeds::ZERO,
             translating: false,
+            safe_steps: 0,
             step_dx: 0.0,
             step_dy: 0.0,
             step_c: 1.0,
@@ -277,6 +282,10 @@ impl World {
         } else {
             w
         };
+        if w == self.wheels {
+            // Invariant: the step constants always match `self.wheels`.
+            return;
+        }
         self.wheels = w;
         let (v, omega) = self.drive.body_twist(w);
         let (dx, dy, dtheta, sh, ch) = arc_step(v, omega, self.dt);
@@ -288,6 +297,7 @@ impl World {
         self.step_s = 2.0 * sh * ch;
         self.step_len = v.abs() * self.dt;
         self.translating = dx != 0.0 || dy != 0.0;
+        self.safe_steps = 0;
     }
 
     /// Sets the wheel angular speeds (rad/s). A NaN or infinite speed is
@@ -384,13 +394,18 @@ impl World {
         // Only translation can change contact or reaching (the start is
         // clear and not reached).
         if self.translating {
-            if self.in_contact() {
-                return self.end(Outcome::Collided);
-            }
-            let dx = self.x - self.target[0];
-            let dy = self.y - self.target[1];
-            if dx * dx + dy * dy <= self.reached2 {
-                return self.end(Outcome::Reached);
+            if self.safe_steps > 0 {
+                self.safe_steps -= 1;
+            } else {
+                if self.in_contact() {
+                    return self.end(Outcome::Collided);
+                }
+                let dx = self.x - self.target[0];
+                let dy = self.y - self.target[1];
+                if dx * dx + dy * dy <= self.reached2 {
+                    return self.end(Outcome::Reached);
+                }
+                self.safe_steps = self.steps_to_event();
             }
         }
         if self.steps >= self.timeout_steps {
@@ -403,6 +418,22 @@ impl World {
         self.outcome = Some(o);
         self.apply(WheelSpeeds::ZERO);
         self.outcome
+    }
+
+    /// How many further steps certainly end neither in contact nor within
+    /// reach of the target: the smallest of the footprint clearance and the
+    /// distance to the reach circle, over the distance per step (an arc, so
+    /// at least the displacement), less a margin for rounding.
+    fn steps_to_event(&self) -> u64 {
+        const MARGIN: f64 = 1e-9; // m
+        let reach = (self.x - self.target[0]).hypot(self.y - self.target[1]) - self.reached2.sqrt();
+        let room = self.clearance().min(reach) - MARGIN;
+        if !(room > 0.0 && self.step_len > 0.0) {
+            return 0;
+        }
+        // Never more than a second's worth: bounds the effect of rounding.
+        let n = (room / self.step_len).floor().min(1000.0);
+        if n >= 1.0 { n as u64 - 1 } else { 0 }
     }
 
     #[inline]
@@ -541,18 +572,23 @@ impl World {
         let dy = self.target[1] - self.y;
         let fwd = self.c * dx + self.s * dy;
         let left = -self.s * dx + self.c * dy;
+        GroundTruth {
+            pose: self.pose(),
+            target_distance: dx.hypot(dy),
+            target_bearing: wrap_angle(left.atan2(fwd)),
+            obstacle_clearance: self.clearance(),
+        }
+    }
+
+    /// Smallest distance from the footprint to any obstacle or wall (≤ 0 in contact).
+    fn clearance(&self) -> f64 {
         let walls = self.bounds.wall_distance(self.x, self.y);
         let nearest = self
             .bodies
             .iter()
             .map(|b| b.rect.signed_distance(self.x, self.y))
             .fold(walls, f64::min);
-        GroundTruth {
-            pose: self.pose(),
-            target_distance: dx.hypot(dy),
-            target_bearing: wrap_angle(left.atan2(fwd)),
-            obstacle_clearance: nearest - self.footprint,
-        }
+        nearest - self.footprint
     }
 
     /// Episode statistics so far.

@@ -25,15 +25,22 @@ fn shipped_config_loads_and_validates() {
 #[test]
 fn every_shipped_parameter_has_a_unit_comment() {
     let text = std::fs::read_to_string(CONFIG_PATH).unwrap();
-    let mut in_world = false;
+    // Every `key: value` line below `world:` (deeper indented) needs a comment.
+    let mut world_indent = None;
+    let mut checked = 0;
     for line in text.lines() {
         let t = line.trim();
+        let indent = line.len() - line.trim_start().len();
         if t.starts_with("world:") {
-            in_world = true;
+            world_indent = Some(indent);
             continue;
         }
-        if !in_world || t.is_empty() || t.starts_with('#') {
+        let Some(wi) = world_indent else { continue };
+        if t.is_empty() || t.starts_with('#') {
             continue;
+        }
+        if indent <= wi {
+            break; // past the world section
         }
         let (key, rest) = t.split_once(':').expect("key: value");
         let value = rest.split('#').next().unwrap().trim();
@@ -44,7 +51,9 @@ fn every_shipped_parameter_has_a_unit_comment() {
             rest.contains('#'),
             "parameter `{key}` has no comment with its unit: {line}"
         );
+        checked += 1;
     }
+    let in_world = world_indent.is_some() && checked >= 30;
     assert!(in_world, "no world: section");
 }
 

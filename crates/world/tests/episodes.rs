@@ -331,3 +331,60 @@ fn absurd_twists_are_clamped_keeping_the_turning_radius() {
         }
     }
 }
+
+/// Step by step over many scenarios and commands: no outcome while clear and
+/// out of reach, and an outcome exactly when contact or reach first happens.
+#[test]
+fn outcomes_happen_exactly_at_first_contact_or_reach() {
+    use rand::{Rng, SeedableRng};
+    let cfg = shipped_config();
+    let reach = cfg.episode.target_reached_distance;
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(5);
+    let mut outcomes = [0usize; 3];
+    for seed in 0..60 {
+        let s = snn_nav_world::Scenario::generate(&cfg, seed).unwrap();
+        let mut w = World::new(&cfg, s, 0).unwrap();
+        'episode: for _ in 0..400 {
+            let max = cfg.robot.max_wheel_speed;
+            let cmd = WheelSpeeds::new(
+                rng.random_range(-0.3 * max..max),
+                rng.random_range(-0.3 * max..max),
+            );
+            w.set_wheel_speeds(cmd).unwrap();
+            for _ in 0..rng.random_range(1..200) {
+                let o = w.step();
+                let gt = w.ground_truth();
+                // Touching is contact; allow rounding at exact touch.
+                let contact = gt.obstacle_clearance <= 1e-12;
+                let reached = gt.target_distance <= reach + 1e-12;
+                match o {
+                    None => {
+                        assert!(
+                            gt.obstacle_clearance > -1e-12,
+                            "seed {seed}: missed contact {gt:?}"
+                        );
+                        assert!(
+                            gt.target_distance > reach - 1e-12,
+                            "seed {seed}: missed reach {gt:?}"
+                        );
+                    }
+                    Some(Outcome::Collided) => {
+                        assert!(contact, "seed {seed}: {gt:?}");
+                        outcomes[0] += 1;
+                        break 'episode;
+                    }
+                    Some(Outcome::Reached) => {
+                        assert!(reached, "seed {seed}: {gt:?}");
+                        outcomes[1] += 1;
+                        break 'episode;
+                    }
+                    Some(Outcome::TimedOut) => {
+                        outcomes[2] += 1;
+                        break 'episode;
+                    }
+                }
+            }
+        }
+    }
+    assert!(outcomes[0] > 10, "{outcomes:?}");
+}
