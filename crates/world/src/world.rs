@@ -269,6 +269,7 @@ impl World {
         self.c = c;
         self.s = s;
         self.steps = 0;
+        self.safe_steps = 0;
         self.path_length = 0.0;
         self.outcome = None;
         self.scenario = scenario;
