@@ -92,6 +92,7 @@ pub(crate) fn arc_step(v: f64, omega: f64, t: f64) -> (f64, f64, f64, f64, f64) 
     let dtheta = omega * t;
     let h = 0.5 * dtheta;
     let (sh, ch) = h.sin_cos();
-    let chord = v * t * sinc(h);
+    let sinc_h = if h.abs() < 1e-4 { sinc(h) } else { sh / h };
+    let chord = v * t * sinc_h;
     (chord * ch, chord * sh, dtheta, sh, ch)
 }

@@ -138,10 +138,10 @@ pub struct World {
     s: f64,
     wheels: WheelSpeeds,
     translating: bool,
-    /// Steps that certainly cannot bring contact or the target within reach
-    /// (the robot moves at most `step_len` per step); the exact tests are
-    /// skipped for them.
-    safe_steps: u64,
+    /// Distance (m) the robot centre can still travel that certainly brings
+    /// neither contact nor the target within reach (it moves at most
+    /// `step_len` per step); the exact tests are skipped while it lasts.
+    safe_room: f64,
     step_dx: f64,
     step_dy: f64,
     step_c: f64,
@@ -225,7 +225,7 @@ impl World {
             s: 0.0,
             wheels: WheelSpeeds::ZERO,
             translating: false,
-            safe_steps: 0,
+            safe_room: 0.0,
             step_dx: 0.0,
             step_dy: 0.0,
             step_c: 1.0,
@@ -269,7 +269,7 @@ impl World {
         self.c = c;
         self.s = s;
         self.steps = 0;
-        self.safe_steps = 0;
+        self.safe_room = 0.0;
         self.path_length = 0.0;
         self.outcome = None;
         self.scenario = scenario;
@@ -298,7 +298,6 @@ impl World {
         self.step_s = 2.0 * sh * ch;
         self.step_len = v.abs() * self.dt;
         self.translating = dx != 0.0 || dy != 0.0;
-        self.safe_steps = 0;
     }
 
     /// Sets the wheel angular speeds (rad/s). A NaN or infinite speed is
@@ -395,9 +394,8 @@ impl World {
         // Only translation can change contact or reaching (the start is
         // clear and not reached).
         if self.translating {
-            if self.safe_steps > 0 {
-                self.safe_steps -= 1;
-            } else {
+            self.safe_room -= self.step_len;
+            if self.safe_room <= 0.0 {
                 if self.in_contact() {
                     return self.end(Outcome::Collided);
                 }
@@ -406,7 +404,7 @@ impl World {
                 if dx * dx + dy * dy <= self.reached2 {
                     return self.end(Outcome::Reached);
                 }
-                self.safe_steps = self.steps_to_event();
+                self.safe_room = self.room_to_event();
             }
         }
         if self.steps >= self.timeout_steps {
@@ -421,20 +419,14 @@ impl World {
         self.outcome
     }
 
-    /// How many further steps certainly end neither in contact nor within
-    /// reach of the target: the smallest of the footprint clearance and the
-    /// distance to the reach circle, over the distance per step (an arc, so
-    /// at least the displacement), less a margin for rounding.
-    fn steps_to_event(&self) -> u64 {
-        const MARGIN: f64 = 1e-9; // m
+    /// How far the robot centre can certainly travel before contact or
+    /// reaching the target: the smaller of the footprint clearance and the
+    /// distance to the reach circle, less a margin for rounding (0 if none).
+    fn room_to_event(&self) -> f64 {
+        const MARGIN: f64 = 1e-9; // m, far above accumulated rounding
         let reach = (self.x - self.target[0]).hypot(self.y - self.target[1]) - self.reached2.sqrt();
         let room = self.clearance().min(reach) - MARGIN;
-        if !(room > 0.0 && self.step_len > 0.0) {
-            return 0;
-        }
-        // Never more than a second's worth: bounds the effect of rounding.
-        let n = (room / self.step_len).floor().min(1000.0);
-        if n >= 1.0 { n as u64 - 1 } else { 0 }
+        if room > 0.0 { room } else { 0.0 }
     }
 
     #[inline]
