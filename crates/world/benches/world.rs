@@ -2,6 +2,10 @@
 //! command) every 10 ms, 3 obstacles, shipped config. One iteration is one
 //! simulated second; criterion's throughput line (`elem/s`) is therefore
 //! simulated seconds per wall second. Target: >= 20 000.
+//!
+//! `cargo bench -p snn-nav-world`; the median is in
+//! `target/criterion/world/<name>/new/estimates.json`. Without criterion:
+//! `cargo test -p snn-nav-world --release --test speed -- --ignored --nocapture`.
 
 use std::hint::black_box;
 
