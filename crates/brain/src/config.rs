@@ -211,7 +211,11 @@ impl BrainConfig {
             return Err(err("exploration.babbling_hold_ms", "must be >= 1"));
         }
         finite_at_least("exploration.train_noise_std", x.train_noise_std, 0.0)?;
-        finite_at_least("exploration.background_noise_std", x.background_noise_std, 0.0)?;
+        finite_at_least(
+            "exploration.background_noise_std",
+            x.background_noise_std,
+            0.0,
+        )?;
         finite_at_least("learning.reward_scale", self.learning.reward_scale, 0.0)?;
         Ok(())
     }

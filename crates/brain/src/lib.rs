@@ -201,7 +201,8 @@ impl Brain {
     /// A brain in the training phase, from a validated config.
     pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, BrainError> {
         cfg.validate()?;
-        let net = Network::new(&cfg.network, seed).map_err(|e| BrainError::Network(e.to_string()))?;
+        let net =
+            Network::new(&cfg.network, seed).map_err(|e| BrainError::Network(e.to_string()))?;
         Self::with_network(cfg, net, seed)
     }
 
@@ -265,7 +266,13 @@ impl Brain {
         for p in self.groups.sensory_pops {
             if p != self.groups.motor_pop {
                 self.net
-                    .set_noise(p, Noise { mean: 0.0, std: sensory_std })
+                    .set_noise(
+                        p,
+                        Noise {
+                            mean: 0.0,
+                            std: sensory_std,
+                        },
+                    )
                     .map_err(inp)?;
             }
         }
@@ -302,8 +309,12 @@ impl Brain {
         for side in 0..2 {
             let t = encode_target(&input.colour[side], e);
             let o = encode_obstacle(input.range[side], e);
-            self.net.set_group_current(self.groups.tar[side], t).map_err(inp)?;
-            self.net.set_group_current(self.groups.obs[side], o).map_err(inp)?;
+            self.net
+                .set_group_current(self.groups.tar[side], t)
+                .map_err(inp)?;
+            self.net
+                .set_group_current(self.groups.obs[side], o)
+                .map_err(inp)?;
         }
         let period = e.period_ms;
         let x = &self.cfg.exploration;

@@ -83,6 +83,14 @@ pub fn episode_seed(seed: u64, i: u32) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The sensor-noise seed of an episode: from the session's noise seed and
+/// the scenario's own seed (so that two phases replaying different
+/// scenarios never share noise), or the episode index when the scenario
+/// has no seed.
+fn noise_seed(noise_seed: u64, scenario_seed: Option<u64>, i: u32) -> u64 {
+    episode_seed(noise_seed ^ scenario_seed.unwrap_or(u64::from(i)), i)
+}
+
 /// A wheel command, as the simulator node receives it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Command {
@@ -147,7 +155,14 @@ pub enum Event {
         /// The scenario's seed, if it has one.
         scenario_seed: Option<u64>,
     },
-    /// The last episode has ended: no more frames.
+    /// The time budget ran out in the middle of an episode, which is
+    /// abandoned (it has no outcome and no `Ended` event).
+    Truncated {
+        /// Its index.
+        episode: u32,
+    },
+    /// The sequence is over (last episode ended, or the time budget ran
+    /// out): no more frames.
     Finished,
 }
 
@@ -189,6 +204,7 @@ pub struct Session {
     reward: Reward,
     terminal: Option<Outcome>,
     finished: bool,
+    budget_end: Option<u64>,
 }
 
 impl Session {
@@ -200,9 +216,6 @@ impl Session {
         cfg: &SessionConfig,
         source: ScenarioSource,
     ) -> Result<(Self, Event), SessionError> {
-        world_cfg
-            .validate()
-            .map_err(|e| SessionError::World(WorldError::from(e)))?;
         let dt = world_cfg.physics.dt;
         let ratio = cfg.control_period / dt;
         let steps = ratio.round();
@@ -220,7 +233,11 @@ impl Session {
         }
         let judge = GroundTruthJudge::new(reward_cfg)?;
         let (scenario, scenario_seed) = Self::scenario_for(&world_cfg, &source, 0)?;
-        let world = World::new(&world_cfg, scenario, episode_seed(cfg.noise_seed, 0))?;
+        let world = World::new(
+            &world_cfg,
+            scenario,
+            noise_seed(cfg.noise_seed, scenario_seed, 0),
+        )?;
         let mut s = Self {
             dt_ns: (dt * 1e9).round() as u64,
             world_cfg,
@@ -235,6 +252,7 @@ impl Session {
             reward: Reward::NONE,
             terminal: None,
             finished: false,
+            budget_end: None,
         };
         let started = s.started_event();
         s.judge.reset();
@@ -312,10 +330,7 @@ impl Session {
         let result = match cmd {
             Command::Twist { linear, angular } => self.world.set_twist(linear, angular),
             Command::Wheels(w) => self.world.set_wheel_speeds(w),
-            Command::Stop => {
-                self.world.stop();
-                Ok(Default::default())
-            }
+            Command::Stop => self.world.set_wheel_speeds(WheelSpeeds::ZERO),
         };
         match result {
             Ok(r) => report.clamped = r.clamped,
@@ -331,6 +346,12 @@ impl Session {
                 stats: self.world.stats(),
                 scenario_seed: self.scenario_seed,
             });
+        } else if self.budget_end.is_some_and(|end| self.time_steps >= end) {
+            self.finished = true;
+            report.events.push(Event::Truncated {
+                episode: self.episode,
+            });
+            report.events.push(Event::Finished);
         }
         Ok(report)
     }
@@ -339,7 +360,8 @@ impl Session {
         self.terminal = None;
         self.reward = Reward::NONE;
         let next = self.episode + 1;
-        if self.episode_count().is_some_and(|n| next >= n) {
+        let out_of_time = self.budget_end.is_some_and(|end| self.time_steps >= end);
+        if out_of_time || self.episode_count().is_some_and(|n| next >= n) {
             self.finished = true;
             report.events.push(Event::Finished);
             return Ok(());
@@ -348,7 +370,7 @@ impl Session {
         self.world = World::new(
             &self.world_cfg,
             scenario,
-            episode_seed(self.noise_seed, next),
+            noise_seed(self.noise_seed, seed, next),
         )?;
         self.episode = next;
         self.scenario_seed = seed;
@@ -362,19 +384,33 @@ impl Session {
     /// progress is abandoned without an `Ended` event). Simulated time runs
     /// on. Returns the first episode's `Started` event.
     pub fn begin(&mut self, source: ScenarioSource) -> Result<Event, SessionError> {
+        self.begin_with_budget(source, None)
+    }
+
+    /// [`Session::begin`] with a budget of simulated time (s): once it is
+    /// spent the sequence finishes at the next frame boundary, abandoning
+    /// an episode in progress ([`Event::Truncated`]).
+    pub fn begin_with_budget(
+        &mut self,
+        source: ScenarioSource,
+        budget_s: Option<f64>,
+    ) -> Result<Event, SessionError> {
         if let ScenarioSource::Replay(set) = &source
             && set.scenarios.is_empty()
         {
             return Err(SessionError::EmptyScenarioSet);
         }
         let (scenario, seed) = Self::scenario_for(&self.world_cfg, &source, 0)?;
-        self.world = World::new(&self.world_cfg, scenario, episode_seed(self.noise_seed, 0))?;
+        self.world
+            .reset(scenario, noise_seed(self.noise_seed, seed, 0))?;
         self.source = source;
         self.episode = 0;
         self.scenario_seed = seed;
         self.terminal = None;
         self.reward = Reward::NONE;
         self.finished = false;
+        self.budget_end =
+            budget_s.map(|b| self.time_steps + (b / (self.dt_ns as f64 * 1e-9)).round() as u64);
         self.judge.reset();
         let _ = self.judge.judge(&self.world.ground_truth(), None);
         Ok(self.started_event())

@@ -168,8 +168,12 @@ impl Partial {
     }
 
     fn complete(&self, need_reward: bool) -> Option<(SensorInput, f32)> {
-        let [Some(r0), Some(r1)] = self.range else { return None };
-        let [Some(c0), Some(c1)] = self.colour else { return None };
+        let [Some(r0), Some(r1)] = self.range else {
+            return None;
+        };
+        let [Some(c0), Some(c1)] = self.colour else {
+            return None;
+        };
         let reward = match (self.reward, need_reward) {
             (Some(r), _) => r,
             (None, false) => 0.0,
@@ -262,11 +266,12 @@ fn twist(a: Action) -> Twist {
 
 /// Loads the brain's network from a sealed state file.
 pub fn load_state(path: &Path) -> Result<Network, BrainNodeError> {
-    let payload =
-        snn_nav_persist::load(path, STATE_KIND, STATE_VERSION).map_err(|e| BrainNodeError::State {
+    let payload = snn_nav_persist::load(path, STATE_KIND, STATE_VERSION).map_err(|e| {
+        BrainNodeError::State {
             path: path.to_owned(),
             message: e.to_string(),
-        })?;
+        }
+    })?;
     Network::decode(&payload).map_err(|e| BrainNodeError::State {
         path: path.to_owned(),
         message: e.to_string(),
@@ -368,14 +373,23 @@ impl BrainNode {
                 Err(format!("non-finite reward {}", m.reward))
             }
         });
-        let sub = node.subscription::<RosString>("~/phase", RosString::type_name(), qos::reliable())?;
+        let sub =
+            node.subscription::<RosString>("~/phase", RosString::type_name(), qos::reliable())?;
         spawn_reader(sub, "~/phase", tx, |m: RosString| Ok(In::Phase(m.data)));
 
         let pubs = Pubs {
             cmd: node.publisher("cmd_vel", Twist::type_name(), qos::reliable())?,
             dopamine: node.publisher("~/dopamine", Float32::type_name(), qos::reliable())?,
-            spikes: node.publisher("~/spike_counts", SpikeCounts::type_name(), qos::sensor_data())?,
-            weights: node.publisher("~/group_weights", GroupWeights::type_name(), qos::reliable())?,
+            spikes: node.publisher(
+                "~/spike_counts",
+                SpikeCounts::type_name(),
+                qos::sensor_data(),
+            )?,
+            weights: node.publisher(
+                "~/group_weights",
+                GroupWeights::type_name(),
+                qos::reliable(),
+            )?,
         };
         let (ctl_tx, control) = mpsc::unbounded_channel();
         let g = &params.groups;
@@ -470,7 +484,12 @@ impl BrainNode {
     }
 
     /// One period on complete input, then its outputs.
-    fn tick(&mut self, stamp: u64, input: &SensorInput, reward: f32) -> Result<Action, BrainNodeError> {
+    fn tick(
+        &mut self,
+        stamp: u64,
+        input: &SensorInput,
+        reward: f32,
+    ) -> Result<Action, BrainNodeError> {
         let action = self.brain.tick(input, reward)?;
         self.summary.ticks += 1;
         self.publish_cmd(action)?;
@@ -499,7 +518,10 @@ impl BrainNode {
             .publish(SpikeCounts {
                 header: header.clone(),
                 groups: self.motor_names.clone(),
-                counts: counts.iter().map(|&c| c.min(u64::from(u32::MAX)) as u32).collect(),
+                counts: counts
+                    .iter()
+                    .map(|&c| c.min(u64::from(u32::MAX)) as u32)
+                    .collect(),
                 neurons: Vec::new(),
                 window: f64::from(self.params.encoding.period_ms) * 1e-3,
             })
@@ -733,7 +755,7 @@ fn spawn_reader<T, F>(
     tx: mpsc::Sender<In>,
     check: F,
 ) where
-    T: serde::de::DeserializeOwned + Send + 'static,
+    T: serde::de::DeserializeOwned + Send + Sync + 'static,
     F: Fn(T) -> Result<In, String> + Send + 'static,
 {
     tokio::spawn(async move {

@@ -5,8 +5,8 @@ use snn_nav_brain::config::{
     DecodingConfig, EncodingConfig, ExplorationConfig, GroupNames, LearningConfig,
 };
 use snn_nav_brain::{BrainConfig, Phase};
-use snn_nav_spiking::NetworkConfig;
 use snn_nav_params::{ParamError, ParamFile};
+use snn_nav_spiking::NetworkConfig;
 
 /// How the brain paces itself.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

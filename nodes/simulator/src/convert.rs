@@ -172,7 +172,7 @@ pub fn episode_event(e: &Event, ns: u64, phase: &str, frame_id: &str) -> Option<
             m.path_length = stats.path_length;
             m.straight_line_distance = stats.straight_line_distance;
         }
-        Event::Finished => return None,
+        Event::Truncated { .. } | Event::Finished => return None,
     }
     Some(m)
 }

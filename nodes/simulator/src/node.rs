@@ -300,26 +300,20 @@ impl SimulatorNode {
         let p = &self.params;
         let w = &p.world;
         let ns = f.time_ns;
-        let err = |topic: &'static str| {
-            move |e: ros2_client::WriteError<_>| SimulatorError::Publish {
-                topic,
-                message: format!("{e:?}"),
-            }
-        };
         if p.publish_clock {
             self.pubs
                 .clock
                 .publish(convert::clock(ns))
-                .map_err(err("/clock"))?;
+                .map_err(publish_err("/clock"))?;
         }
         self.pubs
             .odom
             .publish(convert::odometry(f, &p.frames))
-            .map_err(err("odom"))?;
+            .map_err(publish_err("odom"))?;
         self.pubs
             .reward
             .publish(convert::reward(f, &p.frames.base))
-            .map_err(err("reward"))?;
+            .map_err(publish_err("reward"))?;
         let us_frames = [&p.frames.ultrasonic_left, &p.frames.ultrasonic_right];
         let colour_frames = [&p.frames.colour_left, &p.frames.colour_right];
         for side in [LEFT, RIGHT] {
@@ -330,7 +324,7 @@ impl SimulatorNode {
                     &f.readings.ultrasonic[side],
                     w.ultrasonic.noise_std,
                 ))
-                .map_err(err("ultrasonic"))?;
+                .map_err(publish_err("ultrasonic"))?;
             self.pubs.colour[side]
                 .publish(convert::colour(
                     ns,
@@ -339,7 +333,7 @@ impl SimulatorNode {
                     w.colour.field_of_view,
                     w.colour.max_range,
                 ))
-                .map_err(err("colour"))?;
+                .map_err(publish_err("colour"))?;
         }
         Ok(())
     }
@@ -531,6 +525,15 @@ impl SimulatorNode {
     }
 }
 
+fn publish_err<M: std::fmt::Debug>(
+    topic: &'static str,
+) -> impl Fn(ros2_client::WriteError<M>) -> SimulatorError {
+    move |e| SimulatorError::Publish {
+        topic,
+        message: format!("{e:?}"),
+    }
+}
+
 /// Reads a subscription in its own task, forwarding decoded commands.
 fn spawn_reader<T, F>(
     sub: ros2_client::Subscription<T>,
@@ -538,7 +541,7 @@ fn spawn_reader<T, F>(
     tx: mpsc::Sender<Incoming>,
     decode: F,
 ) where
-    T: serde::de::DeserializeOwned + Send + 'static,
+    T: serde::de::DeserializeOwned + Send + Sync + 'static,
     F: Fn(T) -> Result<Command, BadCommand> + Send + 'static,
 {
     tokio::spawn(async move {

@@ -1,0 +1,80 @@
+//! Helpers shared by the DDS integration tests: loopback contexts, bounded
+//! waits, hand-built scenarios.
+#![allow(dead_code)]
+
+use std::time::{Duration, Instant};
+
+use ros2_client::{Context, NodeOptions};
+use snn_nav_ros::{DdsScope, RosNode, dds};
+use snn_nav_world::{Obstacle, Pose2, Rgba, Scenario, ScenarioSet, Target};
+
+/// A loopback context on `domain` (each test file picks its own domains so
+/// that parallel tests never hear each other).
+pub fn context(domain: u16) -> Context {
+    dds::context(domain, &DdsScope::Loopback).expect("loopback DDS participant")
+}
+
+/// A plain node for a test client.
+pub fn client_node(ctx: &Context, ns: &str, name: &str) -> RosNode {
+    RosNode::new(ctx, ns, name, vec![], NodeOptions::new()).expect("test client node")
+}
+
+/// Polls `f` every 5 ms until it returns `Some`, or panics after `limit`
+/// naming `what`.
+pub async fn wait_for<T>(what: &str, limit: Duration, mut f: impl FnMut() -> Option<T>) -> T {
+    let end = Instant::now() + limit;
+    loop {
+        if let Some(v) = f() {
+            return v;
+        }
+        assert!(
+            Instant::now() < end,
+            "timed out after {limit:?} waiting for {what}"
+        );
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+}
+
+pub const RED: Rgba = Rgba {
+    r: 0.9,
+    g: 0.1,
+    b: 0.1,
+    a: 1.0,
+};
+pub const BLUE: Rgba = Rgba {
+    r: 0.1,
+    g: 0.3,
+    b: 0.9,
+    a: 1.0,
+};
+
+/// A robot at (-1.5, 0) heading +x toward a 0.4 m box centred at (0.5, 0);
+/// the target is off the path, at (-1.5, 1.5).
+pub fn corridor_scenario() -> Scenario {
+    Scenario {
+        seed: None,
+        obstacles: vec![Obstacle {
+            center: [0.5, 0.0],
+            half_extents: [0.2, 0.2],
+            yaw: 0.0,
+            colour: BLUE,
+        }],
+        target: Target {
+            position: [-1.5, 1.5],
+            radius: 0.1,
+            colour: RED,
+        },
+        start: Pose2 {
+            x: -1.5,
+            y: 0.0,
+            theta: 0.0,
+        },
+    }
+}
+
+/// Writes scenarios to a JSON file in `dir` and returns its path.
+pub fn write_scenarios(dir: &std::path::Path, scenarios: Vec<Scenario>) -> String {
+    let path = dir.join("scenarios.json");
+    std::fs::write(&path, ScenarioSet { scenarios }.to_json()).unwrap();
+    path.to_string_lossy().into_owned()
+}
