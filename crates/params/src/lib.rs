@@ -403,6 +403,8 @@ pub mod shipped {
     pub const SIMULATOR: &str = include_str!("../../../config/simulator.yaml");
     /// `config/brain.yaml`.
     pub const BRAIN: &str = include_str!("../../../config/brain.yaml");
+    /// `config/reward.yaml`.
+    pub const REWARD: &str = include_str!("../../../config/reward.yaml");
 }
 
 #[cfg(test)]

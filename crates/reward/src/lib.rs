@@ -24,6 +24,31 @@
 use serde::{Deserialize, Serialize};
 use snn_nav_world::{GroundTruth, Outcome, Rgba, SensorReadings};
 
+/// What the robot's own sensors report in one period (index 0 left, 1
+/// right), as their ROS messages carry it: ultrasonic ranges (m, REP-117)
+/// and colour readings (RGBA in [0, 1], intensity in [0, 1]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensorView {
+    /// Ultrasonic ranges.
+    pub range: [f32; 2],
+    /// Colours `[r, g, b, a]`.
+    pub colour: [[f32; 4]; 2],
+    /// Colour intensities.
+    pub intensity: [f32; 2],
+}
+
+impl From<&SensorReadings> for SensorView {
+    fn from(s: &SensorReadings) -> Self {
+        Self {
+            range: s.ultrasonic.map(|u| u.range),
+            colour: s
+                .colour
+                .map(|c| [c.colour.r, c.colour.g, c.colour.b, c.colour.a]),
+            intensity: s.colour.map(|c| c.intensity),
+        }
+    }
+}
+
 /// Why a reward was given (mirrors `snn_nav_msgs/Reward` causes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Cause {
@@ -44,7 +69,8 @@ pub enum Cause {
 pub struct Reward {
     /// Positive: reward; negative: punishment; 0: nothing.
     pub value: f64,
-    /// The main cause (the largest term).
+    /// The main cause: the reaching or collision event if any, else the
+    /// largest shaping term.
     pub cause: Cause,
 }
 
@@ -147,11 +173,14 @@ impl RewardConfig {
     }
 }
 
-/// Adds `value` for `cause` to the verdict, keeping the largest term's cause.
+/// Adds `value` for `cause` to the verdict. The cause named is the
+/// reaching or collision event when there is one, else the largest
+/// shaping term.
 fn add(r: &mut Reward, value: f64, cause: Cause, largest: &mut f64) {
     if value != 0.0 {
         r.value += value;
-        if value.abs() > *largest {
+        let event = |c| matches!(c, Cause::TargetReached | Cause::Collision);
+        if event(cause) || (!event(r.cause) && value.abs() > *largest) {
             *largest = value.abs();
             r.cause = cause;
         }
@@ -323,15 +352,15 @@ impl SensorJudge {
         })
     }
 
-    fn target_intensity(&self, c: &snn_nav_world::ColourReading) -> f64 {
+    fn target_intensity(&self, s: &SensorView, side: usize) -> f64 {
         let t = &self.cfg.target_colour;
         let tol = self.cfg.colour_tolerance;
-        let close = (c.colour.r - t.r).abs() <= tol
-            && (c.colour.g - t.g).abs() <= tol
-            && (c.colour.b - t.b).abs() <= tol
-            && c.colour.a > 0.0;
-        if close && c.intensity.is_finite() {
-            f64::from(c.intensity.clamp(0.0, 1.0))
+        let [r, g, b, a] = s.colour[side];
+        let i = s.intensity[side];
+        let close =
+            (r - t.r).abs() <= tol && (g - t.g).abs() <= tol && (b - t.b).abs() <= tol && a > 0.0;
+        if close && i.is_finite() {
+            f64::from(i.clamp(0.0, 1.0))
         } else {
             0.0
         }
@@ -340,14 +369,14 @@ impl SensorJudge {
     /// The verdict for one set of readings. Non-finite or negative ranges
     /// count as "nothing in range" for +inf and as contact for -inf (REP-117),
     /// NaN as no information.
-    pub fn judge(&mut self, s: &SensorReadings) -> Reward {
+    pub fn judge(&mut self, s: &SensorView) -> Reward {
         let mut r = Reward::NONE;
         let mut largest = 0.0;
-        let intensity: f64 = s.colour.iter().map(|c| self.target_intensity(c)).sum();
-        let both = s
-            .colour
+        let seen = [self.target_intensity(s, 0), self.target_intensity(s, 1)];
+        let intensity = seen[0] + seen[1];
+        let both = seen
             .iter()
-            .all(|c| self.target_intensity(c) >= f64::from(self.cfg.reached_intensity));
+            .all(|&i| i >= f64::from(self.cfg.reached_intensity));
         if both && !self.reached_latched {
             add(
                 &mut r,
@@ -359,9 +388,9 @@ impl SensorJudge {
         self.reached_latched = both;
 
         let range = s
-            .ultrasonic
+            .range
             .iter()
-            .filter_map(|u| match u.range {
+            .filter_map(|&u| match u {
                 x if x.is_nan() => None,
                 x if x == f32::NEG_INFINITY => Some(0.0),
                 x => Some(f64::from(x)),
@@ -395,5 +424,140 @@ impl SensorJudge {
         self.prev_range = Some(range);
         self.prev_intensity = Some(intensity);
         r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use snn_nav_world::Pose2;
+
+    fn cfg() -> RewardConfig {
+        RewardConfig {
+            target_reached: 1.0,
+            collision: -1.0,
+            near_obstacle: NearObstacle {
+                distance: 0.3,
+                gain: 10.0,
+            },
+            heading_gain: 2.0,
+            heading_range: 3.0,
+        }
+    }
+
+    fn gt(dist: f64, bearing: f64, clearance: f64) -> GroundTruth {
+        GroundTruth {
+            pose: Pose2 {
+                x: 0.0,
+                y: 0.0,
+                theta: 0.0,
+            },
+            target_distance: dist,
+            target_bearing: bearing,
+            obstacle_clearance: clearance,
+        }
+    }
+
+    #[test]
+    fn paper_rule_and_shaping_from_ground_truth() {
+        let mut j = GroundTruthJudge::new(cfg()).unwrap();
+        assert_eq!(j.judge(&gt(2.0, 0.5, 1.0), None), Reward::NONE);
+        // Turning toward the target: +2 per rad.
+        let r = j.judge(&gt(2.0, 0.4, 1.0), None);
+        assert!(
+            (r.value - 0.2).abs() < 1e-12 && r.cause == Cause::Shaping,
+            "{r:?}"
+        );
+        // Inside 0.3 m and 0.05 m closer: -0.5 (heading unchanged).
+        j.judge(&gt(2.0, 0.4, 0.25), None);
+        let r = j.judge(&gt(2.0, 0.4, 0.20), None);
+        assert!(
+            (r.value + 0.5).abs() < 1e-9 && r.cause == Cause::ObstacleNear,
+            "{r:?}"
+        );
+        // Moving away costs nothing.
+        assert_eq!(j.judge(&gt(2.0, 0.4, 0.22), None).value, 0.0);
+        assert_eq!(
+            j.judge(&gt(0.1, 0.0, 0.5), Some(Outcome::Reached)),
+            Reward {
+                value: 1.0,
+                cause: Cause::TargetReached
+            }
+        );
+        assert_eq!(
+            j.judge(&gt(1.0, 0.0, 0.0), Some(Outcome::Collided)).cause,
+            Cause::Collision
+        );
+    }
+
+    #[test]
+    fn invalid_configs_name_the_field() {
+        let mut c = cfg();
+        c.collision = 1.0;
+        assert_eq!(GroundTruthJudge::new(c).unwrap_err().field, "collision");
+        let mut c = cfg();
+        c.near_obstacle.gain = f64::NAN;
+        assert!(
+            GroundTruthJudge::new(c)
+                .unwrap_err()
+                .to_string()
+                .contains("near_obstacle.gain")
+        );
+    }
+
+    fn scfg() -> SensorRewardConfig {
+        SensorRewardConfig {
+            target_colour: Rgba::new(0.9, 0.1, 0.1, 1.0),
+            colour_tolerance: 0.2,
+            reached_intensity: 0.8,
+            target_reached: 1.0,
+            collision_range: 0.05,
+            collision: -1.0,
+            near_obstacle: NearObstacle {
+                distance: 0.3,
+                gain: 10.0,
+            },
+            intensity_gain: 0.0,
+        }
+    }
+
+    fn view(range: f32, intensity: f32) -> SensorView {
+        SensorView {
+            range: [range, f32::INFINITY],
+            colour: [[0.9, 0.1, 0.1, 1.0]; 2],
+            intensity: [intensity; 2],
+        }
+    }
+
+    #[test]
+    fn sensor_rule_fires_once_per_event() {
+        let mut j = SensorJudge::new(scfg()).unwrap();
+        assert_eq!(j.judge(&view(f32::INFINITY, 0.5)).value, 0.0);
+        let r = j.judge(&view(f32::INFINITY, 0.85));
+        assert_eq!(r.cause, Cause::TargetReached);
+        assert_eq!(j.judge(&view(f32::INFINITY, 0.9)).value, 0.0, "latched");
+        // Approach inside 0.3 m, then contact.
+        j.judge(&view(0.25, 0.0));
+        let r = j.judge(&view(0.2, 0.0));
+        assert!((r.value + 0.5).abs() < 1e-6, "{r:?}");
+        let r = j.judge(&view(0.04, 0.0));
+        assert_eq!(r.cause, Cause::Collision);
+        assert!(r.value <= -1.0);
+        // NaN ranges carry no information; -inf is contact (REP-117).
+        let r = j.judge(&view(f32::NAN, 0.0));
+        assert!(r.value <= 0.0);
+        let mut j = SensorJudge::new(scfg()).unwrap();
+        assert_eq!(
+            j.judge(&view(f32::NEG_INFINITY, 0.0)).cause,
+            Cause::Collision
+        );
+    }
+
+    #[test]
+    fn other_colours_are_not_the_target() {
+        let mut j = SensorJudge::new(scfg()).unwrap();
+        let mut v = view(f32::INFINITY, 1.0);
+        v.colour = [[0.1, 0.3, 0.9, 1.0]; 2];
+        assert_eq!(j.judge(&v), Reward::NONE);
     }
 }

@@ -25,7 +25,6 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use futures::StreamExt;
 use ros2_client::{Context, NodeOptions, Publisher};
 use snn_nav_brain::{Action, Brain, ColourSample, Phase, SensorInput};
 use snn_nav_msgs::RosMessage;
@@ -36,6 +35,7 @@ use snn_nav_msgs::std_msgs::{Float32, Header, String as RosString};
 use snn_nav_persist::CheckpointStore;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
+use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_spiking::Network;
 use tokio::sync::{mpsc, oneshot};
@@ -342,7 +342,7 @@ impl BrainNode {
         let sensor = qos::sensor_data();
         for (side, topic) in [(0usize, "ultrasonic/left"), (1, "ultrasonic/right")] {
             let sub = node.subscription::<Range>(topic, Range::type_name(), sensor.clone())?;
-            spawn_reader(sub, topic, tx.clone(), move |m: Range| {
+            spawn_reader_checked(sub, topic, tx.clone(), move |m: Range| {
                 check_range(&m).map(|r| In::Part {
                     stamp: stamp_ns(&m.header),
                     part: Part::Range(side, r),
@@ -355,7 +355,7 @@ impl BrainNode {
                 ColourReading::type_name(),
                 sensor.clone(),
             )?;
-            spawn_reader(sub, topic, tx.clone(), move |m: ColourReading| {
+            spawn_reader_checked(sub, topic, tx.clone(), move |m: ColourReading| {
                 check_colour(&m).map(|c| In::Part {
                     stamp: stamp_ns(&m.header),
                     part: Part::Colour(side, c),
@@ -363,7 +363,7 @@ impl BrainNode {
             });
         }
         let sub = node.subscription::<Reward>("reward", Reward::type_name(), qos::reliable())?;
-        spawn_reader(sub, "reward", tx.clone(), |m: Reward| {
+        spawn_reader_checked(sub, "reward", tx.clone(), |m: Reward| {
             if m.reward.is_finite() {
                 Ok(In::Part {
                     stamp: stamp_ns(&m.header),
@@ -375,7 +375,7 @@ impl BrainNode {
         });
         let sub =
             node.subscription::<RosString>("~/phase", RosString::type_name(), qos::reliable())?;
-        spawn_reader(sub, "~/phase", tx, |m: RosString| Ok(In::Phase(m.data)));
+        spawn_reader_checked(sub, "~/phase", tx, |m: RosString| Ok(In::Phase(m.data)));
 
         let pubs = Pubs {
             cmd: node.publisher("cmd_vel", Twist::type_name(), qos::reliable())?,
@@ -748,8 +748,9 @@ fn describe_missing(p: &Partial, need_reward: bool) -> String {
     m.join(", ")
 }
 
-/// Reads a subscription in its own task, forwarding checked messages.
-fn spawn_reader<T, F>(
+/// Reads `sub` in its own task; each message is checked by `check` into
+/// what the loop takes, or into a `Bad` naming the topic.
+fn spawn_reader_checked<T, F>(
     sub: ros2_client::Subscription<T>,
     topic: &'static str,
     tx: mpsc::Sender<In>,
@@ -758,22 +759,10 @@ fn spawn_reader<T, F>(
     T: serde::de::DeserializeOwned + Send + Sync + 'static,
     F: Fn(T) -> Result<In, String> + Send + 'static,
 {
-    tokio::spawn(async move {
-        let mut stream = Box::pin(sub.async_stream());
-        while let Some(r) = stream.next().await {
-            let m = match r {
-                Ok((msg, _info)) => match check(msg) {
-                    Ok(m) => m,
-                    Err(why) => In::Bad { topic, why },
-                },
-                Err(e) => In::Bad {
-                    topic,
-                    why: format!("undecodable: {e}"),
-                },
-            };
-            if let Err(mpsc::error::TrySendError::Closed(_)) = tx.try_send(m) {
-                break;
-            }
+    spawn_reader(sub, tx, move |r| {
+        match r.map_err(|e| format!("undecodable: {e}")).and_then(&check) {
+            Ok(m) => m,
+            Err(why) => In::Bad { topic, why },
         }
     });
 }

@@ -12,11 +12,13 @@
 //!   their ROS names, resolved and remapped.
 
 pub mod args;
+pub mod assemble;
 pub mod dds;
 pub mod logging;
 pub mod names;
 pub mod node;
 pub mod qos;
+pub mod reader;
 pub mod signals;
 pub mod throttle;
 

@@ -18,7 +18,6 @@
 
 use std::time::{Duration, Instant};
 
-use futures::StreamExt;
 use ros2_client::{Context, NodeOptions, Publisher};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
@@ -29,6 +28,7 @@ use snn_nav_msgs::sensor_msgs::Range;
 use snn_nav_msgs::std_msgs::Float64MultiArray;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
+use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
 use snn_nav_world::{LEFT, RIGHT, ScenarioSet};
@@ -187,8 +187,8 @@ impl SimulatorNode {
             CmdVelType::Twist => {
                 let sub =
                     node.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())?;
-                spawn_reader(sub, "cmd_vel", tx.clone(), |t: Twist| {
-                    convert::twist_command(&t)
+                spawn_reader(sub, tx.clone(), |r| {
+                    decode_command("cmd_vel", r, |t: Twist| convert::twist_command(&t))
                 });
             }
             CmdVelType::TwistStamped => {
@@ -197,8 +197,10 @@ impl SimulatorNode {
                     TwistStamped::type_name(),
                     qos::reliable(),
                 )?;
-                spawn_reader(sub, "cmd_vel", tx.clone(), |t: TwistStamped| {
-                    convert::twist_command(&t.twist)
+                spawn_reader(sub, tx.clone(), |r| {
+                    decode_command("cmd_vel", r, |t: TwistStamped| {
+                        convert::twist_command(&t.twist)
+                    })
                 });
             }
         }
@@ -207,8 +209,10 @@ impl SimulatorNode {
             Float64MultiArray::type_name(),
             qos::reliable(),
         )?;
-        spawn_reader(sub, "wheel_commands", tx, |a: Float64MultiArray| {
-            convert::wheels_command(&a)
+        spawn_reader(sub, tx, |r| {
+            decode_command("wheel_commands", r, |a: Float64MultiArray| {
+                convert::wheels_command(&a)
+            })
         });
 
         let ep = &params.episodes;
@@ -525,6 +529,21 @@ impl SimulatorNode {
     }
 }
 
+/// A received command message, decoded and checked.
+fn decode_command<T>(
+    topic: &'static str,
+    r: Result<T, String>,
+    decode: impl Fn(T) -> Result<Command, BadCommand>,
+) -> Incoming {
+    match r {
+        Ok(m) => match decode(m) {
+            Ok(c) => Incoming::Command(c),
+            Err(error) => Incoming::Bad { topic, error },
+        },
+        Err(message) => Incoming::ReadError { topic, message },
+    }
+}
+
 fn publish_err<M: std::fmt::Debug>(
     topic: &'static str,
 ) -> impl Fn(ros2_client::WriteError<M>) -> SimulatorError {
@@ -532,36 +551,4 @@ fn publish_err<M: std::fmt::Debug>(
         topic,
         message: format!("{e:?}"),
     }
-}
-
-/// Reads a subscription in its own task, forwarding decoded commands.
-fn spawn_reader<T, F>(
-    sub: ros2_client::Subscription<T>,
-    topic: &'static str,
-    tx: mpsc::Sender<Incoming>,
-    decode: F,
-) where
-    T: serde::de::DeserializeOwned + Send + Sync + 'static,
-    F: Fn(T) -> Result<Command, BadCommand> + Send + 'static,
-{
-    tokio::spawn(async move {
-        let mut stream = Box::pin(sub.async_stream());
-        while let Some(r) = stream.next().await {
-            let m = match r {
-                Ok((msg, _info)) => match decode(msg) {
-                    Ok(c) => Incoming::Command(c),
-                    Err(error) => Incoming::Bad { topic, error },
-                },
-                Err(e) => Incoming::ReadError {
-                    topic,
-                    message: e.to_string(),
-                },
-            };
-            // A full queue means the node is far behind: drop, never block
-            // the DDS reader.
-            if let Err(mpsc::error::TrySendError::Closed(_)) = tx.try_send(m) {
-                break;
-            }
-        }
-    });
 }
