@@ -14,10 +14,7 @@
 //! this test's own DDS domains (151, 152). Every wait is bounded.
 
 use std::{
-    io::Read,
     net::Ipv4Addr,
-    path::{Path, PathBuf},
-    process::{Child, Command, Output, Stdio},
     thread,
     time::{Duration, Instant},
 };
@@ -44,129 +41,12 @@ use snn_nav_msgs::{
         ColorRGBA, Float32, Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout,
     },
 };
+use snn_nav_testkit::{Running, inspect};
 
 const RUST_TO_CYCLONE_DOMAIN: u16 = 151;
 const CYCLONE_TO_RUST_DOMAIN: u16 = 152;
 /// Upper bound for any one wait in this test.
 const TIMEOUT: Duration = Duration::from_secs(20);
-
-fn repo_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_owned()
-}
-
-fn python() -> PathBuf {
-    let python = repo_root().join(".venv/bin/python");
-    assert!(
-        python.exists(),
-        "{} is missing: run scripts/setup-python.sh first (it creates .venv/ with cyclonedds==11.0.1, \
-         which this interop test needs)",
-        python.display()
-    );
-    python
-}
-
-/// `ros2_inspect.py ARGS` in `domain`, with the loopback-only default.
-fn inspect(domain: u16, args: &[&str]) -> Command {
-    let mut cmd = Command::new(python());
-    cmd.arg(repo_root().join("scripts/ros2_inspect.py"))
-        .args(args)
-        .env("ROS_DOMAIN_ID", domain.to_string())
-        .env_remove("CYCLONEDDS_URI")
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
-    cmd
-}
-
-/// A child process whose output is drained by threads (so it never blocks
-/// on a full pipe) and that is killed if it outlives its deadline.
-struct Running {
-    what: String,
-    child: Child,
-    stdout: Option<thread::JoinHandle<String>>,
-    stderr: Option<thread::JoinHandle<String>>,
-    deadline: Instant,
-    output: Option<Output>,
-}
-
-impl Running {
-    fn spawn(what: impl Into<String>, mut cmd: Command) -> Running {
-        let what = what.into();
-        let mut child = cmd
-            .spawn()
-            .unwrap_or_else(|e| panic!("cannot start {what}: {e}"));
-        let drain = |mut pipe: Box<dyn Read + Send>| {
-            thread::spawn(move || {
-                let mut s = String::new();
-                let _ = pipe.read_to_string(&mut s);
-                s
-            })
-        };
-        let stdout = Some(drain(Box::new(child.stdout.take().unwrap())));
-        let stderr = Some(drain(Box::new(child.stderr.take().unwrap())));
-        Running {
-            what,
-            child,
-            stdout,
-            stderr,
-            deadline: Instant::now() + TIMEOUT,
-            output: None,
-        }
-    }
-
-    /// Whether it has exited (collecting its output); kills it and panics
-    /// once past its deadline.
-    fn poll(&mut self) -> bool {
-        if self.output.is_some() {
-            return true;
-        }
-        let status = match self.child.try_wait().unwrap() {
-            Some(status) => status,
-            None if Instant::now() < self.deadline => return false,
-            None => {
-                let _ = self.child.kill();
-                let _ = self.child.wait();
-                let err = self.stderr.take().unwrap().join().unwrap();
-                panic!(
-                    "{} did not finish within {TIMEOUT:?}; stderr:\n{err}",
-                    self.what
-                );
-            }
-        };
-        self.output = Some(Output {
-            status,
-            stdout: self.stdout.take().unwrap().join().unwrap().into_bytes(),
-            stderr: self.stderr.take().unwrap().join().unwrap().into_bytes(),
-        });
-        true
-    }
-
-    /// Its stdout, after checking that it succeeded.
-    fn stdout(&self) -> String {
-        let out = self.output.as_ref().expect("finished");
-        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-        assert!(
-            out.status.success(),
-            "{} failed ({}):\nstdout:\n{stdout}\nstderr:\n{}",
-            self.what,
-            out.status,
-            String::from_utf8_lossy(&out.stderr)
-        );
-        stdout
-    }
-}
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        if self.output.is_none() {
-            let _ = self.child.kill();
-            let _ = self.child.wait();
-        }
-    }
-}
 
 /// A ros2-client node on a participant limited to 127.0.0.1.
 fn loopback_node(domain: u16, name: &str) -> Node {
@@ -564,7 +444,11 @@ fn rust_publishers_are_decoded_by_cyclone_field_by_field() {
     for c in &cases {
         list_args.extend(["--wait-for", c.topic]);
     }
-    let mut list = Running::spawn("ros2_inspect.py list -t", inspect(domain, &list_args));
+    let mut list = Running::spawn(
+        "ros2_inspect.py list -t",
+        inspect(domain, &list_args),
+        TIMEOUT,
+    );
 
     // One echo per topic; the type is given except for two topics, where
     // the tool takes it from the discovered publisher.
@@ -577,6 +461,7 @@ fn rust_publishers_are_decoded_by_cyclone_field_by_field() {
         c.echo = Some(Running::spawn(
             format!("ros2_inspect.py {}", args.join(" ")),
             inspect(domain, &args),
+            TIMEOUT,
         ));
     }
 
@@ -598,12 +483,12 @@ fn rust_publishers_are_decoded_by_cyclone_field_by_field() {
 
     let listing = list.stdout();
     let mut problems = Vec::new();
-    for c in &cases {
+    for c in &mut cases {
         let line = format!("{} [{}]", c.topic, c.ros_type);
         if !listing.lines().any(|l| l == line) {
             problems.push(format!("list -t lacks '{line}'"));
         }
-        let out = c.echo.as_ref().unwrap().stdout();
+        let out = c.echo.as_mut().unwrap().stdout();
         let lines: Vec<&str> = out.lines().collect();
         if lines.len() != 1 {
             problems.push(format!(
@@ -665,6 +550,7 @@ fn cyclone_publishers_are_decoded_by_rust() {
                     "--once",
                 ],
             ),
+            TIMEOUT,
         ),
         Running::spawn(
             "pub /reward",
@@ -678,6 +564,7 @@ fn cyclone_publishers_are_decoded_by_rust() {
                     "--once",
                 ],
             ),
+            TIMEOUT,
         ),
         // Best effort: nothing is resent, so send several.
         Running::spawn(
@@ -699,6 +586,7 @@ fn cyclone_publishers_are_decoded_by_rust() {
                     "--quiet",
                 ],
             ),
+            TIMEOUT,
         ),
     ];
 
@@ -719,10 +607,10 @@ fn cyclone_publishers_are_decoded_by_rust() {
         if Instant::now() > deadline || (exited && !all) {
             let mut report = String::new();
             for p in &pubs {
-                if let Some(out) = &p.output {
+                if let Some(out) = p.output() {
                     report += &format!(
                         "\n{} ({}):\n{}{}",
-                        p.what,
+                        p.what(),
                         out.status,
                         String::from_utf8_lossy(&out.stdout),
                         String::from_utf8_lossy(&out.stderr)
@@ -736,7 +624,7 @@ fn cyclone_publishers_are_decoded_by_rust() {
         }
         thread::sleep(Duration::from_millis(5));
     }
-    for p in &pubs {
+    for p in &mut pubs {
         p.stdout();
     }
 

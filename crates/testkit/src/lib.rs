@@ -1,0 +1,177 @@
+//! Test helpers shared by the integration tests (a dev-dependency only):
+//! child processes that are drained and killed at a deadline, and the
+//! project's Python inspection tool (`scripts/ros2_inspect.py`, PyPI
+//! `cyclonedds`) run on loopback in a given domain.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::thread;
+use std::time::{Duration, Instant};
+
+/// The repository root.
+pub fn repo_root() -> PathBuf {
+    // This crate lives in crates/testkit.
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .nth(2)
+        .expect("repository root")
+        .to_owned()
+}
+
+/// The venv's Python; panics with the fix when the venv is missing.
+pub fn python() -> PathBuf {
+    let python = repo_root().join(".venv/bin/python");
+    assert!(
+        python.exists(),
+        "{} is missing: run scripts/setup-python.sh first (it creates .venv/ with \
+         cyclonedds==11.0.1, which the interop tests need)",
+        python.display()
+    );
+    python
+}
+
+/// `ros2_inspect.py ARGS` in `domain`, loopback only (the tool's default
+/// Cyclone configuration), output piped.
+pub fn inspect(domain: u16, args: &[&str]) -> Command {
+    let mut cmd = Command::new(python());
+    cmd.arg(repo_root().join("scripts/ros2_inspect.py"))
+        .args(args)
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env_remove("CYCLONEDDS_URI")
+        .env("PYTHONUNBUFFERED", "1")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    cmd
+}
+
+/// A child process whose output is drained by threads (so it never blocks
+/// on a full pipe) and that is killed if it outlives its deadline.
+pub struct Running {
+    what: String,
+    child: Child,
+    stdout: Option<thread::JoinHandle<String>>,
+    stderr: Option<thread::JoinHandle<String>>,
+    deadline: Instant,
+    timeout: Duration,
+    output: Option<Output>,
+}
+
+impl Running {
+    /// Starts `cmd` (its stdout and stderr must be piped), to be done
+    /// within `timeout`.
+    pub fn spawn(what: impl Into<String>, mut cmd: Command, timeout: Duration) -> Running {
+        let what = what.into();
+        let mut child = cmd
+            .spawn()
+            .unwrap_or_else(|e| panic!("cannot start {what}: {e}"));
+        let drain = |mut pipe: Box<dyn Read + Send>| {
+            thread::spawn(move || {
+                let mut s = String::new();
+                let _ = pipe.read_to_string(&mut s);
+                s
+            })
+        };
+        let stdout = child.stdout.take().map(|p| drain(Box::new(p)));
+        let stderr = child.stderr.take().map(|p| drain(Box::new(p)));
+        Running {
+            what,
+            child,
+            stdout,
+            stderr,
+            deadline: Instant::now() + timeout,
+            timeout,
+            output: None,
+        }
+    }
+
+    /// What it is, as given to [`Running::spawn`].
+    pub fn what(&self) -> &str {
+        &self.what
+    }
+
+    /// Its output, once it has exited.
+    pub fn output(&self) -> Option<&Output> {
+        self.output.as_ref()
+    }
+
+    /// The process id.
+    pub fn id(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Whether it has exited (collecting its output); kills it and panics
+    /// once past its deadline.
+    pub fn poll(&mut self) -> bool {
+        if self.output.is_some() {
+            return true;
+        }
+        let status = match self.child.try_wait().expect("try_wait") {
+            Some(status) => status,
+            None if Instant::now() < self.deadline => return false,
+            None => {
+                let _ = self.child.kill();
+                let _ = self.child.wait();
+                let err = self.stderr.take().map(|h| h.join().unwrap_or_default());
+                panic!(
+                    "{} did not finish within {:?}; stderr:\n{}",
+                    self.what,
+                    self.timeout,
+                    err.unwrap_or_default()
+                );
+            }
+        };
+        let join = |h: Option<thread::JoinHandle<String>>| {
+            h.map(|h| h.join().unwrap_or_default()).unwrap_or_default()
+        };
+        self.output = Some(Output {
+            status,
+            stdout: join(self.stdout.take()).into_bytes(),
+            stderr: join(self.stderr.take()).into_bytes(),
+        });
+        true
+    }
+
+    /// Waits for it to exit (or panics at the deadline).
+    pub fn wait(&mut self) -> &Output {
+        while !self.poll() {
+            thread::sleep(Duration::from_millis(10));
+        }
+        self.output.as_ref().expect("finished")
+    }
+
+    /// Its stdout once finished, after checking that it succeeded.
+    pub fn stdout(&mut self) -> String {
+        let what = self.what.clone();
+        let out = self.wait();
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        assert!(
+            out.status.success(),
+            "{what} failed ({}):\nstdout:\n{stdout}\nstderr:\n{}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        );
+        stdout
+    }
+
+    /// Kills it now (SIGKILL), if still running.
+    pub fn kill(&mut self) {
+        if self.output.is_none() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
+/// Runs `cmd` to completion within `timeout` and returns its stdout,
+/// panicking (with its stderr) if it fails.
+pub fn run_ok(what: &str, cmd: Command, timeout: Duration) -> String {
+    Running::spawn(what, cmd, timeout).stdout()
+}
