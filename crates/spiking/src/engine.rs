@@ -1,0 +1,234 @@
+//! Synapse engines: the storage and plasticity of one projection.
+//!
+//! Two implementations of [`SynapseEngine`] exist:
+//! - [`DenseEngine`], the reference: every synapse is updated at every weight
+//!   update, exactly in the canonical per-step order;
+//! - [`crate::lazy::LazyEngine`], event driven: a synapse is brought up to
+//!   date only when a spike touches it (see that module for the scheme and
+//!   its error bound).
+//!
+//! Both are driven by the network with the same calls in the same order, so
+//! they can be compared step by step.
+
+use crate::StateError;
+use crate::state::{Reader, Writer};
+
+/// Eligibilities and traces whose magnitude falls below this after a decay
+/// are set to exactly 0, so that values left to decay (a silent group for
+/// minutes) never become subnormal, whose arithmetic is ~100× slower.
+/// Bound: a flushed eligibility e would have changed its weight by at most
+/// `rate × max|DA| × |e| / (1 − eligibility_decay)` over all future updates,
+/// i.e. ≤ 1.7 × 10⁻²⁰ with the Table 2 constants: less than half an ulp of
+/// any weight ≥ 2⁻⁹ (so such weights are bit-unaffected).
+pub const FLUSH_BELOW: f64 = 1.0 / 1_180_591_620_717_411_303_424.0; // 2^-70
+
+/// Applies [`FLUSH_BELOW`].
+#[inline(always)]
+pub(crate) fn flush(x: f64) -> f64 {
+    if x.abs() < FLUSH_BELOW { 0.0 } else { x }
+}
+
+/// The constants of one projection's rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Rule {
+    pub a_plus: f64,
+    pub a_minus: f64,
+    pub decay: f64,
+    pub w_min: f64,
+    pub w_max: f64,
+    pub gain: f64,
+    pub plastic: bool,
+}
+
+/// One projection's synapses.
+pub(crate) trait SynapseEngine {
+    /// The pairing of one step and the transmission of its presynaptic
+    /// spikes: for each post spike j (ascending) `e_ij += a_plus × x_pre_i`
+    /// for all i; then for each pre spike i (ascending) `e_ij += a_minus ×
+    /// x_post_j` for all j (plastic projections only); then for each pre
+    /// spike i (ascending) `syn_j += gain × w_ij` with the weights as they
+    /// stand (before this step's weight update). `x_pre`/`x_post` are the
+    /// traces before this step's spikes; `x_post` and `syn` are padded to
+    /// a multiple of 4 with zeros.
+    fn pair_and_transmit(
+        &mut self,
+        pre: &[u32],
+        post: &[u32],
+        x_pre: &[f64],
+        x_post: &[f64],
+        syn: &mut [f64],
+    );
+    /// The weight update of a step with `t % period == 0`:
+    /// `w ← clip(w + inc × e)` unless `inc` is `None` (frozen), then
+    /// `e ← e × decay` in both cases.
+    fn update(&mut self, inc: Option<f64>);
+    /// Current weights, row-major pre × post (0 where no synapse).
+    fn weights(&self) -> Vec<f64>;
+    /// Current eligibilities, row-major pre × post.
+    fn eligibility(&self) -> Vec<f64>;
+    /// Writes the engine's complete state.
+    fn encode(&self, w: &mut Writer);
+}
+
+/// Which synapse engine a network uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Engine {
+    /// The reference: canonical per-step arithmetic on every synapse.
+    Dense,
+    /// Event driven (the default): synapses are brought up to date when a
+    /// spike touches them; same spikes, weights within ~1e-14 relative.
+    #[default]
+    Lazy,
+}
+
+/// The reference engine.
+#[derive(Debug, Clone)]
+pub(crate) struct DenseEngine {
+    n_pre: usize,
+    n_post: usize,
+    rule: Rule,
+    w: Vec<f64>,
+    e: Vec<f64>,
+    exists: Option<Vec<bool>>,
+}
+
+impl DenseEngine {
+    pub(crate) fn new(
+        n_pre: usize,
+        n_post: usize,
+        rule: Rule,
+        w_init: f64,
+        exists: Option<Vec<bool>>,
+    ) -> Self {
+        let w = match &exists {
+            None => vec![w_init; n_pre * n_post],
+            Some(m) => m.iter().map(|&x| if x { w_init } else { 0.0 }).collect(),
+        };
+        DenseEngine {
+            n_pre,
+            n_post,
+            rule,
+            w,
+            e: vec![0.0; n_pre * n_post],
+            exists,
+        }
+    }
+
+    pub(crate) fn decode(
+        r: &mut Reader,
+        n_pre: usize,
+        n_post: usize,
+        rule: Rule,
+        exists: Option<Vec<bool>>,
+    ) -> Result<Self, StateError> {
+        let n = n_pre * n_post;
+        let w = r.f64s("dense weights", n)?;
+        let e = r.f64s("dense eligibility", n)?;
+        check_weights(&w, &e, &rule, exists.as_deref())?;
+        Ok(DenseEngine {
+            n_pre,
+            n_post,
+            rule,
+            w,
+            e,
+            exists,
+        })
+    }
+}
+
+/// Checks decoded weights and eligibilities.
+pub(crate) fn check_weights(
+    w: &[f64],
+    e: &[f64],
+    rule: &Rule,
+    exists: Option<&[bool]>,
+) -> Result<(), StateError> {
+    for (k, (&w, &e)) in w.iter().zip(e).enumerate() {
+        let present = exists.is_none_or(|m| m[k]);
+        if present && !(w >= rule.w_min && w <= rule.w_max) {
+            return Err(StateError::Malformed(format!(
+                "weight {k} is {w}, outside [{}, {}]",
+                rule.w_min, rule.w_max
+            )));
+        }
+        if !present && (w != 0.0 || e != 0.0) {
+            return Err(StateError::Malformed(format!(
+                "absent synapse {k} has weight {w} / eligibility {e}"
+            )));
+        }
+        if !e.is_finite() {
+            return Err(StateError::Malformed(format!("eligibility {k} is {e}")));
+        }
+    }
+    Ok(())
+}
+
+impl SynapseEngine for DenseEngine {
+    fn pair_and_transmit(
+        &mut self,
+        pre: &[u32],
+        post: &[u32],
+        x_pre: &[f64],
+        x_post: &[f64],
+        syn: &mut [f64],
+    ) {
+        let np = self.n_post;
+        let r = self.rule;
+        if r.plastic {
+            for &j in post {
+                let j = j as usize;
+                for i in 0..self.n_pre {
+                    let k = i * np + j;
+                    if self.exists.as_ref().is_none_or(|m| m[k]) {
+                        self.e[k] += r.a_plus * x_pre[i];
+                    }
+                }
+            }
+            for &i in pre {
+                let i = i as usize;
+                for j in 0..np {
+                    let k = i * np + j;
+                    if self.exists.as_ref().is_none_or(|m| m[k]) {
+                        self.e[k] += r.a_minus * x_post[j];
+                    }
+                }
+            }
+        }
+        for &i in pre {
+            let row = &self.w[i as usize * np..(i as usize + 1) * np];
+            for (s, &w) in syn[..np].iter_mut().zip(row) {
+                *s += r.gain * w;
+            }
+        }
+    }
+
+    fn update(&mut self, inc: Option<f64>) {
+        let r = self.rule;
+        if !r.plastic {
+            return;
+        }
+        if let Some(inc) = inc {
+            for (k, (w, &e)) in self.w.iter_mut().zip(&self.e).enumerate() {
+                if self.exists.as_ref().is_none_or(|m| m[k]) {
+                    *w = (*w + inc * e).max(r.w_min).min(r.w_max);
+                }
+            }
+        }
+        for e in &mut self.e {
+            *e = flush(*e * r.decay);
+        }
+    }
+
+    fn weights(&self) -> Vec<f64> {
+        self.w.clone()
+    }
+
+    fn eligibility(&self) -> Vec<f64> {
+        self.e.clone()
+    }
+
+    fn encode(&self, w: &mut Writer) {
+        w.f64s(&self.w);
+        w.f64s(&self.e);
+    }
+}
