@@ -22,6 +22,14 @@ use crate::state::{Reader, Writer};
 /// any weight ≥ 2⁻⁹ (so such weights are bit-unaffected).
 pub const FLUSH_BELOW: f64 = 1.0 / 1_180_591_620_717_411_303_424.0; // 2^-70
 
+/// `x` clipped to `[lo, hi]` (x is never NaN here). Written with plain
+/// comparisons so that it vectorises; both engines use it.
+#[inline(always)]
+pub(crate) fn clip(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi { hi } else { x }
+}
+
 /// Applies [`FLUSH_BELOW`].
 #[inline(always)]
 pub(crate) fn flush(x: f64) -> f64 {
@@ -210,7 +218,7 @@ impl SynapseEngine for DenseEngine {
         if let Some(inc) = inc {
             for (k, (w, &e)) in self.w.iter_mut().zip(&self.e).enumerate() {
                 if self.exists.as_ref().is_none_or(|m| m[k]) {
-                    *w = (*w + inc * e).max(r.w_min).min(r.w_max);
+                    *w = clip(*w + inc * e, r.w_min, r.w_max);
                 }
             }
         }

@@ -43,7 +43,7 @@
 //! distance of threshold.
 
 use crate::StateError;
-use crate::engine::{Rule, SynapseEngine, flush};
+use crate::engine::{Rule, SynapseEngine, clip, flush};
 use crate::state::{Reader, Writer};
 
 /// Width of a block (postsynaptic neurons per 64-byte line).
@@ -60,8 +60,9 @@ pub(crate) fn padded(n: usize) -> usize {
 #[derive(Debug, Clone)]
 struct Marks {
     /// Update index (relative to the window start) up to which the line is
-    /// synchronised.
-    m: Vec<u32>,
+    /// synchronised, as an exact small integer in f64 (so comparisons and
+    /// selects vectorise with the f64 data).
+    m: Vec<f64>,
     /// `G[m]`.
     g: Vec<f64>,
     /// `D^(−m)`.
@@ -71,12 +72,12 @@ struct Marks {
 impl Marks {
     fn new(n: usize) -> Self {
         Marks {
-            m: vec![0; n],
+            m: vec![0.0; n],
             g: vec![0.0; n],
             p: vec![1.0; n],
         }
     }
-    fn set_all(&mut self, m: u32, g: f64, p: f64) {
+    fn set_all(&mut self, m: f64, g: f64, p: f64) {
         self.m.fill(m);
         self.g.fill(g);
         self.p.fill(p);
@@ -118,6 +119,20 @@ pub(crate) struct LazyEngine {
     cols: Marks,
     win: Window,
     zeros: Vec<f64>,
+    scratch: Vec<f64>,
+    /// Whether the AVX2 row kernel may be used.
+    avx2: bool,
+}
+
+fn detect_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 fn window_len(decay: f64) -> u32 {
@@ -193,6 +208,8 @@ impl LazyEngine {
                 sign: 0,
             },
             zeros: vec![0.0; nb * LANE],
+            scratch: vec![0.0; nb * LANE],
+            avx2: detect_avx2(),
         }
     }
 
@@ -237,7 +254,7 @@ impl LazyEngine {
         e.win.g[..=k as usize].copy_from_slice(&g);
         for (marks, ms) in [(&mut e.rows, row_m), (&mut e.cols, col_m)] {
             for (idx, m) in ms.into_iter().enumerate() {
-                marks.m[idx] = m;
+                marks.m[idx] = m as f64;
                 marks.g[idx] = e.win.g[m as usize];
                 marks.p[idx] = e.win.pinv[m as usize];
             }
@@ -256,39 +273,63 @@ impl LazyEngine {
         Ok(e)
     }
 
+    fn now(&self) -> Now {
+        let k = self.win.k as usize;
+        Now {
+            m: k as f64,
+            g: self.win.g[k],
+            pw: self.win.pw[k],
+            pinv: self.win.pinv[k],
+        }
+    }
+
     /// Brings every synapse up to the present.
+    #[inline(always)]
     fn full_sync(&mut self) {
-        let kk = self.win.k;
+        let now = self.now();
+        let stride = self.nb * 2 * LANE;
+        let n = self.nb * LANE;
         for i in 0..self.n_pre {
+            let row = &mut self.syn[i * stride..(i + 1) * stride];
+            let mark = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
             match &self.present {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `avx2` is set only when the CPU has AVX2.
+                None if self.avx2 => unsafe {
+                    touch_row_avx2::<false, false>(
+                        row,
+                        mark,
+                        &self.cols,
+                        &now,
+                        &self.rule,
+                        &self.zeros,
+                        &mut self.scratch,
+                    )
+                },
                 None => touch_row::<false, false, false>(
-                    &mut self.syn,
-                    None,
-                    &mut self.rows,
-                    &self.cols,
-                    &self.win,
-                    &self.rule,
-                    self.nb,
-                    i,
+                    row,
                     &self.zeros,
-                    &mut [],
+                    mark,
+                    &self.cols,
+                    &now,
+                    &self.rule,
+                    &self.zeros,
+                    &mut self.scratch,
                 ),
                 Some(p) => touch_row::<false, false, true>(
-                    &mut self.syn,
-                    Some(p),
-                    &mut self.rows,
+                    row,
+                    &p[i * n..(i + 1) * n],
+                    mark,
                     &self.cols,
-                    &self.win,
+                    &now,
                     &self.rule,
-                    self.nb,
-                    i,
                     &self.zeros,
-                    &mut [],
+                    &mut self.scratch,
                 ),
             }
         }
-        let k = kk as usize;
-        self.cols.set_all(kk, self.win.g[k], self.win.pinv[k]);
+        self.rows.set_all(now.m, now.g, now.pinv);
+        self.cols.set_all(now.m, now.g, now.pinv);
         self.win.sign = 0;
     }
 
@@ -305,17 +346,121 @@ impl LazyEngine {
         } else {
             (self.rows.m[i], self.rows.g[i], self.rows.p[i])
         };
-        advance(
-            w,
-            e,
-            m == self.win.k,
-            gm,
-            pm,
-            &self.win,
-            &self.rule,
-            present,
-        )
+        let (w2, e2) = advance(w, e, m, gm, pm, &self.now(), &self.rule);
+        (if present { w2 } else { w }, e2)
     }
+
+    /// Column touch (a post spike): brings column `j` to the present and
+    /// adds `a_plus × x_pre_i`.
+    #[inline(always)]
+    fn touch_col<const MASKED: bool>(&mut self, j: usize, x_pre: &[f64]) {
+        let now = self.now();
+        let mark = (self.cols.m[j], self.cols.g[j], self.cols.p[j]);
+        let rule = self.rule;
+        let off = (j / LANE) * 2 * LANE + j % LANE;
+        let stride = self.nb * 2 * LANE;
+        let pstride = self.nb * LANE;
+        let pres: &[f64] = match &self.present {
+            Some(p) if MASKED => p,
+            _ => &self.zeros,
+        };
+        let n_pre = self.n_pre;
+        let rows = self
+            .syn
+            .chunks_exact_mut(stride)
+            .zip(&self.rows.m[..n_pre])
+            .zip(&self.rows.g[..n_pre])
+            .zip(&self.rows.p[..n_pre])
+            .zip(&x_pre[..n_pre])
+            .enumerate();
+        for (i, ((((row, &rm), &rg), &rp), &x)) in rows {
+            let cell = &mut row[off..off + LANE + 1];
+            let newer = rm > mark.0;
+            let m = if newer { rm } else { mark.0 };
+            let gm = if newer { rg } else { mark.1 };
+            let pm = if newer { rp } else { mark.2 };
+            let (w, e) = advance(cell[0], cell[LANE], m, gm, pm, &now, &rule);
+            if MASKED {
+                let pr = pres[i * pstride + j];
+                if pr != 0.0 {
+                    cell[0] = w;
+                }
+                cell[LANE] = e + rule.a_plus * x * pr;
+            } else {
+                cell[0] = w;
+                cell[LANE] = e + rule.a_plus * x;
+            }
+        }
+        self.cols.m[j] = now.m;
+        self.cols.g[j] = now.g;
+        self.cols.p[j] = now.pinv;
+    }
+
+    #[inline(always)]
+    fn pass(&mut self, pre: &[u32], post: &[u32], x_pre: &[f64], x_post: &[f64], syn: &mut [f64]) {
+        let plastic = self.rule.plastic;
+        let masked = self.present.is_some();
+        if plastic {
+            for &j in post {
+                if masked {
+                    self.touch_col::<true>(j as usize, x_pre);
+                } else {
+                    self.touch_col::<false>(j as usize, x_pre);
+                }
+            }
+        }
+        let now = self.now();
+        let stride = self.nb * 2 * LANE;
+        let n = self.nb * LANE;
+        for &i in pre {
+            let i = i as usize;
+            let row = &mut self.syn[i * stride..(i + 1) * stride];
+            let mark = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
+            macro_rules! go {
+                ($ltd:literal, $mask:literal, $p:expr) => {
+                    touch_row::<$ltd, true, $mask>(
+                        row, $p, mark, &self.cols, &now, &self.rule, x_post, syn,
+                    )
+                };
+            }
+            match (&self.present, plastic) {
+                #[cfg(target_arch = "x86_64")]
+                (None, true) if self.avx2 => {
+                    // SAFETY: `avx2` is set only when the CPU has AVX2.
+                    unsafe {
+                        touch_row_avx2::<true, true>(
+                            row, mark, &self.cols, &now, &self.rule, x_post, syn,
+                        )
+                    }
+                }
+                #[cfg(target_arch = "x86_64")]
+                (None, false) if self.avx2 => {
+                    // SAFETY: `avx2` is set only when the CPU has AVX2.
+                    unsafe {
+                        touch_row_avx2::<false, true>(
+                            row, mark, &self.cols, &now, &self.rule, x_post, syn,
+                        )
+                    }
+                }
+                (None, true) => go!(true, false, &self.zeros),
+                (None, false) => go!(false, false, &self.zeros),
+                (Some(p), true) => go!(true, true, &p[i * n..(i + 1) * n]),
+                (Some(p), false) => go!(false, true, &p[i * n..(i + 1) * n]),
+            }
+            self.rows.m[i] = now.m;
+            self.rows.g[i] = now.g;
+            self.rows.p[i] = now.pinv;
+        }
+    }
+}
+
+/// The present: update index and its table values.
+#[derive(Debug, Clone, Copy)]
+struct Now {
+    m: f64,
+    g: f64,
+    pw: f64,
+    pinv: f64,
 }
 
 #[inline(always)]
@@ -325,165 +470,145 @@ fn slot(nb: usize, i: usize, j: usize) -> usize {
 
 /// One synapse from mark (m, G[m], D^(−m)) to the present.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn advance(
-    w: f64,
-    e: f64,
-    at_present: bool,
-    gm: f64,
-    pm: f64,
-    win: &Window,
-    rule: &Rule,
-    present: bool,
-) -> (f64, f64) {
-    let k = win.k as usize;
-    let s = (win.g[k] - gm) * pm;
-    let wn = (w + e * s).max(rule.w_min).min(rule.w_max);
-    let w = if present { wn } else { w };
-    let e = if at_present {
+fn advance(w: f64, e: f64, m: f64, gm: f64, pm: f64, now: &Now, rule: &Rule) -> (f64, f64) {
+    let s = (now.g - gm) * pm;
+    let w = clip(w + e * s, rule.w_min, rule.w_max);
+    let e = if m == now.m {
         e
     } else {
-        flush(e * (win.pw[k] * pm))
+        flush(e * (now.pw * pm))
     };
     (w, e)
 }
 
-/// Row touch: brings row `i` to the present; with `LTD` adds
-/// `a_minus × x_post_j`; with `DELIVER` adds `gain × w` to `syn`.
+/// Row touch: brings one row (`row`, its `nb × 8` values) to the present;
+/// with `LTD` adds `a_minus × x_post_j`; with `DELIVER` adds `gain × w` to
+/// `syn`. `pres` is the row's presence (only read when `MASKED`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn touch_row<const LTD: bool, const DELIVER: bool, const MASKED: bool>(
-    syn_store: &mut [f64],
-    present: Option<&[f64]>,
-    rows: &mut Marks,
+    row: &mut [f64],
+    pres: &[f64],
+    (rm, rg, rp): (f64, f64, f64),
     cols: &Marks,
-    win: &Window,
+    now: &Now,
     rule: &Rule,
-    nb: usize,
-    i: usize,
     x_post: &[f64],
     syn: &mut [f64],
 ) {
-    let kk = win.k;
-    let k = kk as usize;
-    let gn = win.g[k];
-    let pwn = win.pw[k];
-    let (rm, rg, rp) = (rows.m[i], rows.g[i], rows.p[i]);
-    let n = nb * LANE;
-    let row = &mut syn_store[i * nb * 2 * LANE..(i + 1) * nb * 2 * LANE];
-    let (cm, cg, cp) = (&cols.m[..n], &cols.g[..n], &cols.p[..n]);
-    let xp = &x_post[..n];
-    let pres: &[f64] = match present {
-        Some(p) if MASKED => &p[i * n..(i + 1) * n],
-        _ => &[],
-    };
+    let n = row.len() / 2;
     let (wmin, wmax, am, gain) = (rule.w_min, rule.w_max, rule.a_minus, rule.gain);
-    for (b, blk) in row.chunks_exact_mut(2 * LANE).enumerate() {
+    let blocks = row
+        .chunks_exact_mut(2 * LANE)
+        .zip(cols.m[..n].chunks_exact(LANE))
+        .zip(cols.g[..n].chunks_exact(LANE))
+        .zip(cols.p[..n].chunks_exact(LANE))
+        .zip(x_post[..n].chunks_exact(LANE))
+        .zip(pres[..n].chunks_exact(LANE))
+        .zip(syn[..n].chunks_exact_mut(LANE));
+    for ((((((blk, cm), cg), cp), xp), pr), sy) in blocks {
         for l in 0..LANE {
-            let j = b * LANE + l;
-            let newer = cm[j] > rm;
-            let m = if newer { cm[j] } else { rm };
-            let gm = if newer { cg[j] } else { rg };
-            let pm = if newer { cp[j] } else { rp };
-            let at_present = m == kk;
-            let s = (gn - gm) * pm;
+            let newer = cm[l] > rm;
+            let m = if newer { cm[l] } else { rm };
+            let gm = if newer { cg[l] } else { rg };
+            let pm = if newer { cp[l] } else { rp };
+            let s = (now.g - gm) * pm;
             let w0 = blk[l];
             let e0 = blk[LANE + l];
-            let mut w = (w0 + e0 * s).max(wmin).min(wmax);
-            if MASKED && pres[j] == 0.0 {
+            let mut w = clip(w0 + e0 * s, wmin, wmax);
+            if MASKED && pr[l] == 0.0 {
                 w = w0;
             }
-            let decayed = e0 * (pwn * pm);
-            let decayed = if decayed.abs() < crate::engine::FLUSH_BELOW {
+            let d = e0 * (now.pw * pm);
+            let d = if d.abs() < crate::engine::FLUSH_BELOW {
                 0.0
             } else {
-                decayed
+                d
             };
-            let mut e = if at_present { e0 } else { decayed };
+            let mut e = if m == now.m { e0 } else { d };
             if LTD {
                 if MASKED {
-                    e = e + am * xp[j] * pres[j];
+                    e = e + am * xp[l] * pr[l];
                 } else {
-                    e = e + am * xp[j];
+                    e = e + am * xp[l];
                 }
             }
             blk[l] = w;
             blk[LANE + l] = e;
             if DELIVER {
-                syn[j] += gain * w;
+                sy[l] += gain * w;
             }
         }
     }
-    rows.m[i] = kk;
-    rows.g[i] = gn;
-    rows.p[i] = win.pinv[k];
 }
 
-impl LazyEngine {
-    #[inline(always)]
-    fn touch_col(&mut self, j: usize, x_pre: &[f64]) {
-        let kk = self.win.k;
-        let k = kk as usize;
-        let (cm, cg, cp) = (self.cols.m[j], self.cols.g[j], self.cols.p[j]);
-        let nb = self.nb;
-        let rule = self.rule;
-        let base = (j / LANE) * 2 * LANE + j % LANE;
-        let stride = nb * 2 * LANE;
-        let pstride = nb * LANE;
-        for i in 0..self.n_pre {
-            let s = base + i * stride;
-            let newer = self.rows.m[i] > cm;
-            let m = if newer { self.rows.m[i] } else { cm };
-            let gm = if newer { self.rows.g[i] } else { cg };
-            let pm = if newer { self.rows.p[i] } else { cp };
-            let pres = self.present.as_ref().map_or(1.0, |p| p[i * pstride + j]);
-            let (w, mut e) = advance(
-                self.syn[s],
-                self.syn[s + LANE],
-                m == kk,
-                gm,
-                pm,
-                &self.win,
-                &rule,
-                pres != 0.0,
-            );
-            if self.present.is_some() {
-                e = e + rule.a_plus * x_pre[i] * pres;
-            } else {
-                e = e + rule.a_plus * x_pre[i];
+/// [`touch_row`] for all-to-all projections with AVX2 intrinsics: the same
+/// IEEE operations in the same order (bit-identical to the generic code).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn touch_row_avx2<const LTD: bool, const DELIVER: bool>(
+    row: &mut [f64],
+    (rm, rg, rp): (f64, f64, f64),
+    cols: &Marks,
+    now: &Now,
+    rule: &Rule,
+    x_post: &[f64],
+    syn: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    let n = row.len() / 2;
+    assert!(cols.m.len() >= n && cols.g.len() >= n && cols.p.len() >= n && x_post.len() >= n);
+    assert!(!DELIVER || syn.len() >= n);
+    let rm = _mm256_set1_pd(rm);
+    let rg = _mm256_set1_pd(rg);
+    let rp = _mm256_set1_pd(rp);
+    let now_m = _mm256_set1_pd(now.m);
+    let gn = _mm256_set1_pd(now.g);
+    let pwn = _mm256_set1_pd(now.pw);
+    let wmin = _mm256_set1_pd(rule.w_min);
+    let wmax = _mm256_set1_pd(rule.w_max);
+    let am = _mm256_set1_pd(rule.a_minus);
+    let gain = _mm256_set1_pd(rule.gain);
+    let flush_v = _mm256_set1_pd(crate::engine::FLUSH_BELOW);
+    let sign = _mm256_set1_pd(-0.0);
+    let zero = _mm256_setzero_pd();
+    let rp_ = row.as_mut_ptr();
+    for b in 0..n / LANE {
+        // SAFETY: b·8 + 8 ≤ row.len() = 2n and b·4 + 4 ≤ n ≤ the length of
+        // every column array, x_post and syn (asserted above).
+        unsafe {
+            let wp = rp_.add(b * 2 * LANE);
+            let ep = wp.add(LANE);
+            let w0 = _mm256_loadu_pd(wp);
+            let e0 = _mm256_loadu_pd(ep);
+            let cm = _mm256_loadu_pd(cols.m.as_ptr().add(b * LANE));
+            let cg = _mm256_loadu_pd(cols.g.as_ptr().add(b * LANE));
+            let cp = _mm256_loadu_pd(cols.p.as_ptr().add(b * LANE));
+            let newer = _mm256_cmp_pd::<_CMP_GT_OQ>(cm, rm);
+            let m = _mm256_blendv_pd(rm, cm, newer);
+            let gm = _mm256_blendv_pd(rg, cg, newer);
+            let pm = _mm256_blendv_pd(rp, cp, newer);
+            let s = _mm256_mul_pd(_mm256_sub_pd(gn, gm), pm);
+            let mut w = _mm256_add_pd(w0, _mm256_mul_pd(e0, s));
+            w = _mm256_blendv_pd(w, wmin, _mm256_cmp_pd::<_CMP_LT_OQ>(w, wmin));
+            w = _mm256_blendv_pd(w, wmax, _mm256_cmp_pd::<_CMP_GT_OQ>(w, wmax));
+            let mut d = _mm256_mul_pd(e0, _mm256_mul_pd(pwn, pm));
+            let tiny = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, d), flush_v);
+            d = _mm256_blendv_pd(d, zero, tiny);
+            let mut e = _mm256_blendv_pd(d, e0, _mm256_cmp_pd::<_CMP_EQ_OQ>(m, now_m));
+            if LTD {
+                let xp = _mm256_loadu_pd(x_post.as_ptr().add(b * LANE));
+                e = _mm256_add_pd(e, _mm256_mul_pd(am, xp));
             }
-            self.syn[s] = w;
-            self.syn[s + LANE] = e;
-        }
-        self.cols.m[j] = kk;
-        self.cols.g[j] = self.win.g[k];
-        self.cols.p[j] = self.win.pinv[k];
-    }
-
-    fn rows_pass(&mut self, pre: &[u32], x_post: &[f64], syn: &mut [f64], ltd: bool) {
-        for &i in pre {
-            let i = i as usize;
-            macro_rules! go {
-                ($ltd:literal, $mask:literal, $p:expr) => {
-                    touch_row::<$ltd, true, $mask>(
-                        &mut self.syn,
-                        $p,
-                        &mut self.rows,
-                        &self.cols,
-                        &self.win,
-                        &self.rule,
-                        self.nb,
-                        i,
-                        x_post,
-                        syn,
-                    )
-                };
-            }
-            match (&self.present, ltd) {
-                (None, true) => go!(true, false, None),
-                (None, false) => go!(false, false, None),
-                (Some(p), true) => go!(true, true, Some(p)),
-                (Some(p), false) => go!(false, true, Some(p)),
+            _mm256_storeu_pd(wp, w);
+            _mm256_storeu_pd(ep, e);
+            if DELIVER {
+                let sp = syn.as_mut_ptr().add(b * LANE);
+                _mm256_storeu_pd(
+                    sp,
+                    _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(gain, w)),
+                );
             }
         }
     }
@@ -491,8 +616,35 @@ impl LazyEngine {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn rows_pass_avx2(e: &mut LazyEngine, pre: &[u32], x_post: &[f64], syn: &mut [f64], ltd: bool) {
-    e.rows_pass(pre, x_post, syn, ltd)
+fn pass_avx2(
+    e: &mut LazyEngine,
+    pre: &[u32],
+    post: &[u32],
+    x_pre: &[f64],
+    x_post: &[f64],
+    syn: &mut [f64],
+) {
+    e.pass(pre, post, x_pre, x_post, syn)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn full_sync_avx2(e: &mut LazyEngine) {
+    e.full_sync()
+}
+
+impl LazyEngine {
+    fn sync_all(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports the features the function enables.
+                unsafe { full_sync_avx2(self) };
+                return;
+            }
+        }
+        self.full_sync();
+    }
 }
 
 impl SynapseEngine for LazyEngine {
@@ -504,24 +656,18 @@ impl SynapseEngine for LazyEngine {
         x_post: &[f64],
         syn: &mut [f64],
     ) {
-        let plastic = self.rule.plastic;
-        if plastic {
-            for &j in post {
-                self.touch_col(j as usize, x_pre);
-            }
-        }
-        if pre.is_empty() {
+        if pre.is_empty() && (post.is_empty() || !self.rule.plastic) {
             return;
         }
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx2") {
                 // SAFETY: the CPU supports the features the function enables.
-                unsafe { rows_pass_avx2(self, pre, x_post, syn, plastic) };
+                unsafe { pass_avx2(self, pre, post, x_pre, x_post, syn) };
                 return;
             }
         }
-        self.rows_pass(pre, x_post, syn, plastic);
+        self.pass(pre, post, x_pre, x_post, syn);
     }
 
     fn update(&mut self, inc: Option<f64>) {
@@ -537,7 +683,7 @@ impl SynapseEngine for LazyEngine {
             0
         };
         if sign != 0 && self.win.sign != 0 && sign != self.win.sign {
-            self.full_sync();
+            self.sync_all();
         }
         if sign != 0 {
             self.win.sign = sign;
@@ -546,12 +692,12 @@ impl SynapseEngine for LazyEngine {
         self.win.g[k + 1] = self.win.g[k] + inc * self.win.pw[k];
         self.win.k += 1;
         if self.win.k == self.win.len {
-            self.full_sync();
+            self.sync_all();
             self.win.base += self.win.len as u64;
             self.win.k = 0;
             self.win.g[0] = 0.0;
-            self.rows.set_all(0, 0.0, 1.0);
-            self.cols.set_all(0, 0.0, 1.0);
+            self.rows.set_all(0.0, 0.0, 1.0);
+            self.cols.set_all(0.0, 0.0, 1.0);
             self.win.sign = 0;
         }
     }
@@ -581,8 +727,9 @@ impl SynapseEngine for LazyEngine {
         w.u32(self.win.k);
         w.u8(self.win.sign as u8);
         w.f64s(&self.win.g[..=self.win.k as usize]);
-        w.u32s(&self.rows.m);
-        w.u32s(&self.cols.m);
+        for &m in self.rows.m.iter().chain(&self.cols.m) {
+            w.u32(m as u32);
+        }
         w.f64s(&self.syn);
     }
 }

@@ -247,3 +247,52 @@ pub fn synapse_trajectory(
     }
     Ok(out)
 }
+
+/// The benchmark protocol's network: [`NetworkConfig::scaled`] with each
+/// sensory neuron driven by a constant current drawn once from U(6, 16)
+/// and each motor neuron by 4, all with Gaussian noise of std 3 drawn every
+/// ms. Run it with [`run_benchmark_protocol`].
+pub fn benchmark_network(
+    n_sensory: i64,
+    n_motor: i64,
+    seed: u64,
+    engine: Engine,
+) -> Result<Network, ProbeError> {
+    use rand::{Rng, SeedableRng};
+    let cfg = NetworkConfig::scaled(n_sensory, n_motor);
+    let mut net = Network::with_engine(&cfg, seed, engine)?;
+    let sensory = net.population("sensory").expect("scaled() has it");
+    let motor = net.population("motor").expect("scaled() has it");
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed ^ 0xB0B);
+    let drive: Vec<f64> = (0..n_sensory)
+        .map(|_| 6.0 + 10.0 * rng.random::<f64>())
+        .collect();
+    net.set_neuron_currents(sensory, &drive)?;
+    net.set_neuron_currents(motor, &vec![4.0; n_motor as usize])?;
+    net.set_noise(
+        sensory,
+        crate::Noise {
+            mean: 0.0,
+            std: 3.0,
+        },
+    )?;
+    net.set_noise(
+        motor,
+        crate::Noise {
+            mean: 0.0,
+            std: 3.0,
+        },
+    )?;
+    Ok(net)
+}
+
+/// Runs `ms` steps of the benchmark protocol: a reward of +1 before every
+/// step t with t mod 1000 = 500 (once per simulated second).
+pub fn run_benchmark_protocol(net: &mut Network, ms: u64) {
+    for _ in 0..ms {
+        if net.time_ms() % 1000 == 500 {
+            net.reward(1.0).expect("finite reward");
+        }
+        net.step();
+    }
+}

@@ -27,11 +27,6 @@ impl Writer {
             self.f64(x);
         }
     }
-    pub(crate) fn u32s(&mut self, v: &[u32]) {
-        for &x in v {
-            self.u32(x);
-        }
-    }
     pub(crate) fn bytes(&mut self, v: &[u8]) {
         self.u64(v.len() as u64);
         self.buf.extend_from_slice(v);
