@@ -240,3 +240,199 @@ impl SynapseEngine for DenseEngine {
         w.f64s(&self.e);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The two engines fed the very same spikes (so that the network's
+    //! chaotic amplification of rounding differences plays no part): weights,
+    //! eligibilities and delivered currents agree within 1e-9 for long runs.
+
+    use super::*;
+    use crate::lazy::{LazyEngine, padded};
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Rates (Hz) per pre and post neuron as a function of time, reward
+    /// schedule and learning mode schedule.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    fn replay(
+        n_pre: usize,
+        n_post: usize,
+        rule: Rule,
+        exists: Option<Vec<bool>>,
+        ms: u64,
+        rate_pre: &dyn Fn(u64, usize) -> f64,
+        rate_post: &dyn Fn(u64, usize) -> f64,
+        reward: &dyn Fn(u64) -> f64,
+        learning: &dyn Fn(u64) -> Option<f64>,
+    ) -> f64 {
+        let mut dense = DenseEngine::new(n_pre, n_post, rule, 1.0, exists.clone());
+        let mut lazy = LazyEngine::new(n_pre, n_post, rule, 1.0, exists.as_deref());
+        let mut rng = Lcg(7);
+        let mut x_pre = vec![0.0; n_pre];
+        let mut x_post = vec![0.0; padded(n_post)];
+        let mut sa = vec![0.0; padded(n_post)];
+        let mut sb = vec![0.0; padded(n_post)];
+        let mut da: f64 = 0.0;
+        let mut worst: f64 = 0.0;
+        let mut touches = 0usize;
+        for t in 0..ms {
+            da = (da + reward(t)).clamp(-1.0, 1.0);
+            let pre: Vec<u32> = (0..n_pre)
+                .filter(|&i| rng.next() < rate_pre(t, i) / 1000.0)
+                .map(|i| i as u32)
+                .collect();
+            let post: Vec<u32> = (0..n_post)
+                .filter(|&j| rng.next() < rate_post(t, j) / 1000.0)
+                .map(|j| j as u32)
+                .collect();
+            touches += pre.len() * n_post + post.len() * n_pre;
+            sa.fill(0.0);
+            sb.fill(0.0);
+            dense.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sa);
+            lazy.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sb);
+            for j in 0..n_post {
+                assert!(
+                    (sa[j] - sb[j]).abs() <= 1e-9 * (1.0 + sa[j].abs()),
+                    "current {j} at {t}"
+                );
+            }
+            for &i in &pre {
+                x_pre[i as usize] = 1.0;
+            }
+            for &j in &post {
+                x_post[j as usize] = 1.0;
+            }
+            if t.is_multiple_of(5) {
+                let inc = learning(t).map(|rate| rate * da);
+                dense.update(inc);
+                lazy.update(inc);
+            }
+            for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
+                *x = flush(*x * 0.99);
+            }
+            da = flush(da * 0.995);
+            if t % 499 == 0 || t == ms - 1 {
+                let (wa, wb) = (dense.weights(), lazy.weights());
+                let (ea, eb) = (dense.eligibility(), lazy.eligibility());
+                for k in 0..wa.len() {
+                    let d = (wa[k] - wb[k]).abs();
+                    worst = worst.max(d);
+                    assert!(d <= 1e-9, "w[{k}] at {t}: {} vs {}", wa[k], wb[k]);
+                    assert!(
+                        (ea[k] - eb[k]).abs() <= 1e-9 * (1.0 + ea[k].abs()),
+                        "e[{k}] at {t}"
+                    );
+                }
+            }
+        }
+        assert!(
+            touches > 100_000,
+            "protocol too quiet: {touches} synapse touches"
+        );
+        worst
+    }
+
+    fn table2(w_min: f64, w_max: f64) -> Rule {
+        Rule {
+            a_plus: 1.0,
+            a_minus: -1.1,
+            decay: 0.95,
+            w_min,
+            w_max,
+            gain: 1.0,
+            plastic: true,
+        }
+    }
+
+    #[test]
+    fn benchmark_like_spikes_for_20_s() {
+        let worst = replay(
+            100,
+            200,
+            table2(0.0, 4.0),
+            None,
+            20_000,
+            &|_, _| 22.0,
+            &|_, _| 10.0,
+            &|t| if t % 1000 == 500 { 1.0 } else { 0.0 },
+            &|_| Some(1.0),
+        );
+        eprintln!("largest weight difference {worst:e}");
+    }
+
+    #[test]
+    fn robot_like_spikes_for_30_s() {
+        // Groups of 25 switch on and off for seconds at a time; motor
+        // groups babble; rewards and punishments flip dopamine's sign; the
+        // learning rate changes and learning freezes for a while; weights
+        // saturate at both bounds.
+        let worst = replay(
+            100,
+            200,
+            table2(0.0, 4.0),
+            None,
+            30_000,
+            &|t, i| {
+                let g = i / 25;
+                let phase = (t / 1700 + g as u64 * 3) % 5;
+                if phase < 2 { 40.0 } else { 0.0 }
+            },
+            &|t, j| {
+                if (j < 100) == ((t / 2300) % 2 == 0) {
+                    25.0
+                } else {
+                    3.0
+                }
+            },
+            &|t| match t % 1300 {
+                100 => 1.0,
+                700 => -1.0,
+                900 => 0.4,
+                _ => 0.0,
+            },
+            &|t| match (t / 4000) % 4 {
+                1 => None,
+                2 => Some(3.0),
+                _ => Some(1.0),
+            },
+        );
+        eprintln!("largest weight difference {worst:e}");
+    }
+
+    #[test]
+    fn sparse_with_tight_bounds_and_odd_sizes() {
+        let mut rng = Lcg(3);
+        let exists: Vec<bool> = (0..37 * 53).map(|_| rng.next() < 0.4).collect();
+        replay(
+            37,
+            53,
+            table2(0.6, 1.3),
+            Some(exists),
+            20_000,
+            &|t, i| {
+                if (t / 900 + i as u64).is_multiple_of(3) {
+                    60.0
+                } else {
+                    5.0
+                }
+            },
+            &|_, j| 10.0 + j as f64,
+            &|t| match t % 700 {
+                50 => 1.0,
+                400 => -1.0,
+                _ => 0.0,
+            },
+            &|_| Some(2.0),
+        );
+    }
+}

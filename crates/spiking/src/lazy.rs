@@ -528,9 +528,9 @@ fn touch_row<const LTD: bool, const DELIVER: bool, const MASKED: bool>(
             let mut e = if m == now.m { e0 } else { d };
             if LTD {
                 if MASKED {
-                    e = e + am * xp[l] * pr[l];
+                    e += am * xp[l] * pr[l];
                 } else {
-                    e = e + am * xp[l];
+                    e += am * xp[l];
                 }
             }
             blk[l] = w;

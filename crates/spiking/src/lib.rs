@@ -105,6 +105,8 @@
 //! returns [`StateError`] (never panics). Files are written by the caller
 //! with `snn_nav_persist::write_atomic`.
 
+#![allow(clippy::needless_range_loop)] // explicit indices read best in numeric kernels
+
 pub mod config;
 pub mod engine;
 mod error;

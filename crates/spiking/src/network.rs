@@ -78,6 +78,7 @@ struct Pop {
 }
 
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // one per projection
 enum EngineImpl {
     Dense(DenseEngine),
     Lazy(LazyEngine),
@@ -612,7 +613,7 @@ impl Network {
             }
         }
         // 7. weight update.
-        if t % cfg.plasticity.update_period_ms as u64 == 0 {
+        if t.is_multiple_of(cfg.plasticity.update_period_ms as u64) {
             let inc = match self.learning {
                 Learning::On { rate } => Some(rate * self.da),
                 Learning::Frozen => None,

@@ -146,12 +146,12 @@ fn check_times(name: &str, v: &[u64], duration: u64) -> Result<(), ProbeError> {
             )));
         }
     }
-    if let Some(&last) = v.last() {
-        if last > duration {
-            return Err(ProbeError::Protocol(format!(
-                "{name} time {last} is after the end ({duration} ms)"
-            )));
-        }
+    if let Some(&last) = v.last()
+        && last > duration
+    {
+        return Err(ProbeError::Protocol(format!(
+            "{name} time {last} is after the end ({duration} ms)"
+        )));
     }
     Ok(())
 }

@@ -80,14 +80,14 @@ impl<'a> Reader<'a> {
         Ok(f64::from_bits(self.u64(what)?))
     }
     pub(crate) fn f64s(&mut self, what: &str, n: usize) -> Result<Vec<f64>, StateError> {
-        let raw = self.take(what, n.checked_mul(8).unwrap_or(usize::MAX))?;
+        let raw = self.take(what, n.saturating_mul(8))?;
         Ok(raw
             .chunks_exact(8)
             .map(|c| f64::from_le_bytes(c.try_into().expect("chunk of 8")))
             .collect())
     }
     pub(crate) fn u32s(&mut self, what: &str, n: usize) -> Result<Vec<u32>, StateError> {
-        let raw = self.take(what, n.checked_mul(4).unwrap_or(usize::MAX))?;
+        let raw = self.take(what, n.saturating_mul(4))?;
         Ok(raw
             .chunks_exact(4)
             .map(|c| u32::from_le_bytes(c.try_into().expect("chunk of 4")))
