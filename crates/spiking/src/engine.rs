@@ -277,6 +277,9 @@ mod tests {
     ) -> f64 {
         let mut dense = DenseEngine::new(n_pre, n_post, rule, 1.0, exists.clone());
         let mut lazy = LazyEngine::new(n_pre, n_post, rule, 1.0, exists.as_deref());
+        let mut portable = lazy.clone();
+        portable.force_portable();
+        let mut sc = vec![0.0; padded(n_post)];
         let mut rng = Lcg(7);
         let mut x_pre = vec![0.0; n_pre];
         let mut x_post = vec![0.0; padded(n_post)];
@@ -300,6 +303,9 @@ mod tests {
             sb.fill(0.0);
             dense.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sa);
             lazy.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sb);
+            sc.fill(0.0);
+            portable.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sc);
+            assert!(sb.iter().zip(&sc).all(|(a, b)| a.to_bits() == b.to_bits()));
             for j in 0..n_post {
                 assert!(
                     (sa[j] - sb[j]).abs() <= 1e-9 * (1.0 + sa[j].abs()),
@@ -316,6 +322,7 @@ mod tests {
                 let inc = learning(t).map(|rate| rate * da);
                 dense.update(inc);
                 lazy.update(inc);
+                portable.update(inc);
             }
             for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
                 *x = flush(*x * 0.99);
@@ -324,6 +331,15 @@ mod tests {
             if t % 499 == 0 || t == ms - 1 {
                 let (wa, wb) = (dense.weights(), lazy.weights());
                 let (ea, eb) = (dense.eligibility(), lazy.eligibility());
+                let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<u64>>();
+                assert!(
+                    bits(portable.weights()) == bits(wb.clone()),
+                    "SIMD vs portable at {t}"
+                );
+                assert!(
+                    bits(portable.eligibility()) == bits(eb.clone()),
+                    "SIMD vs portable at {t}"
+                );
                 for k in 0..wa.len() {
                     let d = (wa[k] - wb[k]).abs();
                     worst = worst.max(d);

@@ -33,14 +33,16 @@
 //!
 //! A post spike touches its column (LTP), a pre spike its row (LTD, and the
 //! row's weights are delivered to the postsynaptic currents). Synapses are
-//! stored row-major in blocks of 4 postsynaptic neurons, `[w × 4, e × 4]`
-//! per 64-byte line, so a row is contiguous and a column touch reads one
-//! line per synapse.
+//! stored in 64-byte lines of 4 postsynaptic neurons, `[w × 4, e × 4]`,
+//! line (b, i) holding pre i and posts 4b..4b+4, in block-column-major order
+//! (all pre neurons of block 0, then block 1, ...): a column touch then
+//! reads consecutive lines (hardware-prefetch friendly), a row touch reads
+//! one line per block at a fixed stride (prefetched in software).
 //!
 //! The result equals the dense reference up to rounding (the products and
-//! sums are formed in another order): weights agree to ~1e-14 relative, and
-//! spike trains are identical unless a membrane potential lands within that
-//! distance of threshold.
+//! sums are formed in another order): weights agree to ~1e-14 relative.
+//! Identical spike trains follow as long as the network does not amplify
+//! such differences (a chaotic regime does; see `tests/engines.rs`).
 
 use crate::StateError;
 use crate::engine::{Rule, SynapseEngine, clip, flush};
@@ -110,18 +112,29 @@ pub(crate) struct LazyEngine {
     n_post: usize,
     nb: usize,
     rule: Rule,
-    /// Block `(i, b)` at `(i × nb + b) × 8`: `w[4]` then `e[4]`.
+    /// Line (b, i) at `(b × n_pre + i) × 8`: `w[4]` then `e[4]`.
     syn: Vec<f64>,
-    /// 1.0 where a synapse exists, 0.0 elsewhere, layout `i × nb × 4 + j`;
-    /// `None` when all-to-all.
+    /// 1.0 where a synapse exists, 0.0 elsewhere, at `(b × n_pre + i) × 4 +
+    /// j % 4`; `None` when all-to-all.
     present: Option<Vec<f64>>,
     rows: Marks,
     cols: Marks,
     win: Window,
-    zeros: Vec<f64>,
-    scratch: Vec<f64>,
-    /// Whether the AVX2 row kernel may be used.
+    /// Whether the AVX2 kernels may be used.
     avx2: bool,
+    /// Whether the AVX-512 column kernel may be used.
+    avx512: bool,
+}
+
+fn detect_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
 }
 
 fn detect_avx2() -> bool {
@@ -159,7 +172,7 @@ impl LazyEngine {
             for i in 0..n_pre {
                 for j in 0..n_post {
                     if m[i * n_post + j] {
-                        p[i * nb * LANE + j] = 1.0;
+                        p[pslot(n_pre, i, j)] = 1.0;
                     }
                 }
             }
@@ -168,21 +181,10 @@ impl LazyEngine {
         for i in 0..n_pre {
             for j in 0..n_post {
                 if exists.is_none_or(|m| m[i * n_post + j]) {
-                    syn[slot(nb, i, j)] = w_init;
+                    syn[slot(n_pre, i, j)] = w_init;
                 }
             }
         }
-        Self::assemble(n_pre, n_post, rule, syn, present)
-    }
-
-    fn assemble(
-        n_pre: usize,
-        n_post: usize,
-        rule: Rule,
-        syn: Vec<f64>,
-        present: Option<Vec<f64>>,
-    ) -> Self {
-        let nb = padded(n_post) / LANE;
         let len = window_len(rule.decay);
         let mut pw = vec![1.0; len as usize + 1];
         for k in 1..pw.len() {
@@ -207,9 +209,8 @@ impl LazyEngine {
                 pinv,
                 sign: 0,
             },
-            zeros: vec![0.0; nb * LANE],
-            scratch: vec![0.0; nb * LANE],
             avx2: detect_avx2(),
+            avx512: detect_avx512(),
         }
     }
 
@@ -264,7 +265,7 @@ impl LazyEngine {
         crate::engine::check_weights(&w, &el, &rule, exists)?;
         for i in 0..n_pre {
             for j in n_post..nb * LANE {
-                let s = slot(nb, i, j);
+                let s = slot(n_pre, i, j);
                 if e.syn[s] != 0.0 || e.syn[s + LANE] != 0.0 {
                     return Err(StateError::Malformed("lazy padding is not zero".into()));
                 }
@@ -273,6 +274,15 @@ impl LazyEngine {
         Ok(e)
     }
 
+    /// Uses only the portable code paths (tests compare them with the
+    /// SIMD ones bit for bit).
+    #[cfg(test)]
+    pub(crate) fn force_portable(&mut self) {
+        self.avx2 = false;
+        self.avx512 = false;
+    }
+
+    #[inline(always)]
     fn now(&self) -> Now {
         let k = self.win.k as usize;
         Now {
@@ -283,49 +293,50 @@ impl LazyEngine {
         }
     }
 
-    /// Brings every synapse up to the present.
+    /// Brings every synapse up to the present (a dense pass in memory
+    /// order).
     #[inline(always)]
     fn full_sync(&mut self) {
         let now = self.now();
-        let stride = self.nb * 2 * LANE;
-        let n = self.nb * LANE;
-        for i in 0..self.n_pre {
-            let row = &mut self.syn[i * stride..(i + 1) * stride];
-            let mark = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
-            match &self.present {
-                #[cfg(target_arch = "x86_64")]
-                // SAFETY: `avx2` is set only when the CPU has AVX2.
-                None if self.avx2 => unsafe {
-                    touch_row_avx2::<false, false>(
-                        row,
-                        mark,
-                        &self.cols,
+        let n_pre = self.n_pre;
+        let rule = self.rule;
+        for b in 0..self.nb {
+            let cm = col4(&self.cols, b);
+            let block = &mut self.syn[b * n_pre * 2 * LANE..(b + 1) * n_pre * 2 * LANE];
+            for (i, line) in block.chunks_exact_mut(2 * LANE).enumerate() {
+                let rm = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
+                let line: &mut [f64; 2 * LANE] = line.try_into().expect("line of 8");
+                match &self.present {
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `avx2` is set only when the CPU has AVX2.
+                    None if self.avx2 => unsafe {
+                        line_avx2::<false, false>(line, rm, &cm, &now, &rule, &ZERO4, &mut [0.0; 4])
+                    },
+                    None => line_generic::<false, false, false>(
+                        line,
+                        &ONE4,
+                        rm,
+                        &cm,
                         &now,
-                        &self.rule,
-                        &self.zeros,
-                        &mut self.scratch,
-                    )
-                },
-                None => touch_row::<false, false, false>(
-                    row,
-                    &self.zeros,
-                    mark,
-                    &self.cols,
-                    &now,
-                    &self.rule,
-                    &self.zeros,
-                    &mut self.scratch,
-                ),
-                Some(p) => touch_row::<false, false, true>(
-                    row,
-                    &p[i * n..(i + 1) * n],
-                    mark,
-                    &self.cols,
-                    &now,
-                    &self.rule,
-                    &self.zeros,
-                    &mut self.scratch,
-                ),
+                        &rule,
+                        &ZERO4,
+                        &mut [0.0; 4],
+                    ),
+                    Some(p) => {
+                        let k = (b * n_pre + i) * LANE;
+                        let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("4");
+                        line_generic::<false, false, true>(
+                            line,
+                            pr,
+                            rm,
+                            &cm,
+                            &now,
+                            &rule,
+                            &ZERO4,
+                            &mut [0.0; 4],
+                        )
+                    }
+                }
             }
         }
         self.rows.set_all(now.m, now.g, now.pinv);
@@ -335,12 +346,12 @@ impl LazyEngine {
 
     /// The synapse (i, j) brought to the present, without storing it.
     fn synced(&self, i: usize, j: usize) -> (f64, f64) {
-        let s = slot(self.nb, i, j);
+        let s = slot(self.n_pre, i, j);
         let (w, e) = (self.syn[s], self.syn[s + LANE]);
         let present = self
             .present
             .as_ref()
-            .is_none_or(|p| p[i * self.nb * LANE + j] != 0.0);
+            .is_none_or(|p| p[pslot(self.n_pre, i, j)] != 0.0);
         let (m, gm, pm) = if self.cols.m[j] > self.rows.m[i] {
             (self.cols.m[j], self.cols.g[j], self.cols.p[j])
         } else {
@@ -353,42 +364,28 @@ impl LazyEngine {
     /// Column touch (a post spike): brings column `j` to the present and
     /// adds `a_plus × x_pre_i`.
     #[inline(always)]
-    fn touch_col<const MASKED: bool>(&mut self, j: usize, x_pre: &[f64]) {
+    fn touch_col(&mut self, j: usize, x_pre: &[f64]) {
         let now = self.now();
         let mark = (self.cols.m[j], self.cols.g[j], self.cols.p[j]);
-        let rule = self.rule;
-        let off = (j / LANE) * 2 * LANE + j % LANE;
-        let stride = self.nb * 2 * LANE;
-        let pstride = self.nb * LANE;
-        let pres: &[f64] = match &self.present {
-            Some(p) if MASKED => p,
-            _ => &self.zeros,
-        };
         let n_pre = self.n_pre;
-        let rows = self
-            .syn
-            .chunks_exact_mut(stride)
-            .zip(&self.rows.m[..n_pre])
-            .zip(&self.rows.g[..n_pre])
-            .zip(&self.rows.p[..n_pre])
-            .zip(&x_pre[..n_pre])
-            .enumerate();
-        for (i, ((((row, &rm), &rg), &rp), &x)) in rows {
-            let cell = &mut row[off..off + LANE + 1];
-            let newer = rm > mark.0;
-            let m = if newer { rm } else { mark.0 };
-            let gm = if newer { rg } else { mark.1 };
-            let pm = if newer { rp } else { mark.2 };
-            let (w, e) = advance(cell[0], cell[LANE], m, gm, pm, &now, &rule);
-            if MASKED {
-                let pr = pres[i * pstride + j];
-                if pr != 0.0 {
-                    cell[0] = w;
+        let b = j / LANE;
+        let l = j % LANE;
+        let block = &mut self.syn[b * n_pre * 2 * LANE..(b + 1) * n_pre * 2 * LANE];
+        match &self.present {
+            None => {
+                #[cfg(target_arch = "x86_64")]
+                if self.avx512 {
+                    // SAFETY: `avx512` is set only when the CPU has AVX-512F.
+                    unsafe { col_avx512(block, l, mark, &self.rows, &now, &self.rule, x_pre) };
+                } else {
+                    col_generic::<false>(block, &[], l, mark, &self.rows, &now, &self.rule, x_pre);
                 }
-                cell[LANE] = e + rule.a_plus * x * pr;
-            } else {
-                cell[0] = w;
-                cell[LANE] = e + rule.a_plus * x;
+                #[cfg(not(target_arch = "x86_64"))]
+                col_generic::<false>(block, &[], l, mark, &self.rows, &now, &self.rule, x_pre);
+            }
+            Some(p) => {
+                let pb = &p[b * n_pre * LANE..(b + 1) * n_pre * LANE];
+                col_generic::<true>(block, pb, l, mark, &self.rows, &now, &self.rule, x_pre);
             }
         }
         self.cols.m[j] = now.m;
@@ -396,61 +393,115 @@ impl LazyEngine {
         self.cols.p[j] = now.pinv;
     }
 
+    /// Row touch (a pre spike): brings row `i` to the present, adds LTD
+    /// (plastic projections) and delivers `gain × w` into `syn`.
     #[inline(always)]
-    fn pass(&mut self, pre: &[u32], post: &[u32], x_pre: &[f64], x_post: &[f64], syn: &mut [f64]) {
-        let plastic = self.rule.plastic;
-        let masked = self.present.is_some();
-        if plastic {
-            for &j in post {
-                if masked {
-                    self.touch_col::<true>(j as usize, x_pre);
-                } else {
-                    self.touch_col::<false>(j as usize, x_pre);
-                }
-            }
-        }
+    fn touch_row(&mut self, i: usize, x_post: &[f64], syn: &mut [f64]) {
         let now = self.now();
-        let stride = self.nb * 2 * LANE;
-        let n = self.nb * LANE;
-        for &i in pre {
-            let i = i as usize;
-            let row = &mut self.syn[i * stride..(i + 1) * stride];
-            let mark = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
-            macro_rules! go {
-                ($ltd:literal, $mask:literal, $p:expr) => {
-                    touch_row::<$ltd, true, $mask>(
-                        row, $p, mark, &self.cols, &now, &self.rule, x_post, syn,
+        let rm = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
+        let n_pre = self.n_pre;
+        let plastic = self.rule.plastic;
+        let rule = self.rule;
+        let stride = n_pre * 2 * LANE;
+        let x_post = &x_post[..self.nb * LANE];
+        let syn = &mut syn[..self.nb * LANE];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 && self.present.is_none() {
+            // SAFETY: `avx2` is set only when the CPU has AVX2.
+            unsafe {
+                if plastic {
+                    row_avx2::<true>(
+                        &mut self.syn,
+                        i * 2 * LANE,
+                        stride,
+                        rm,
+                        &self.cols,
+                        &now,
+                        &rule,
+                        x_post,
+                        syn,
                     )
-                };
-            }
-            match (&self.present, plastic) {
-                #[cfg(target_arch = "x86_64")]
-                (None, true) if self.avx2 => {
-                    // SAFETY: `avx2` is set only when the CPU has AVX2.
-                    unsafe {
-                        touch_row_avx2::<true, true>(
-                            row, mark, &self.cols, &now, &self.rule, x_post, syn,
-                        )
-                    }
+                } else {
+                    row_avx2::<false>(
+                        &mut self.syn,
+                        i * 2 * LANE,
+                        stride,
+                        rm,
+                        &self.cols,
+                        &now,
+                        &rule,
+                        x_post,
+                        syn,
+                    )
                 }
-                #[cfg(target_arch = "x86_64")]
-                (None, false) if self.avx2 => {
-                    // SAFETY: `avx2` is set only when the CPU has AVX2.
-                    unsafe {
-                        touch_row_avx2::<false, true>(
-                            row, mark, &self.cols, &now, &self.rule, x_post, syn,
-                        )
-                    }
-                }
-                (None, true) => go!(true, false, &self.zeros),
-                (None, false) => go!(false, false, &self.zeros),
-                (Some(p), true) => go!(true, true, &p[i * n..(i + 1) * n]),
-                (Some(p), false) => go!(false, true, &p[i * n..(i + 1) * n]),
             }
             self.rows.m[i] = now.m;
             self.rows.g[i] = now.g;
             self.rows.p[i] = now.pinv;
+            return;
         }
+        for b in 0..self.nb {
+            let off = b * stride + i * 2 * LANE;
+            let line: &mut [f64; 2 * LANE] = (&mut self.syn[off..off + 2 * LANE])
+                .try_into()
+                .expect("line of 8");
+            let cm = col4(&self.cols, b);
+            let xp: &[f64; LANE] = x_post[b * LANE..b * LANE + LANE].try_into().expect("4");
+            let sy: &mut [f64; LANE] = (&mut syn[b * LANE..b * LANE + LANE]).try_into().expect("4");
+            match (&self.present, plastic) {
+                (None, true) => {
+                    line_generic::<true, true, false>(line, &ONE4, rm, &cm, &now, &rule, xp, sy)
+                }
+                (None, false) => {
+                    line_generic::<false, true, false>(line, &ONE4, rm, &cm, &now, &rule, xp, sy)
+                }
+                (Some(p), _) => {
+                    let k = (b * n_pre + i) * LANE;
+                    let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("4");
+                    if plastic {
+                        line_generic::<true, true, true>(line, pr, rm, &cm, &now, &rule, xp, sy)
+                    } else {
+                        line_generic::<false, true, true>(line, pr, rm, &cm, &now, &rule, xp, sy)
+                    }
+                }
+            }
+        }
+        self.rows.m[i] = now.m;
+        self.rows.g[i] = now.g;
+        self.rows.p[i] = now.pinv;
+    }
+
+    #[inline(always)]
+    fn pass(&mut self, pre: &[u32], post: &[u32], x_pre: &[f64], x_post: &[f64], syn: &mut [f64]) {
+        if self.rule.plastic {
+            for &j in post {
+                self.touch_col(j as usize, x_pre);
+            }
+        }
+        for &i in pre {
+            self.touch_row(i as usize, x_post, syn);
+        }
+    }
+}
+
+const ZERO4: [f64; LANE] = [0.0; LANE];
+const ONE4: [f64; LANE] = [1.0; LANE];
+
+/// Column marks of block b.
+#[derive(Debug, Clone, Copy)]
+struct Col4 {
+    m: [f64; LANE],
+    g: [f64; LANE],
+    p: [f64; LANE],
+}
+
+#[inline(always)]
+fn col4(cols: &Marks, b: usize) -> Col4 {
+    let r = b * LANE..b * LANE + LANE;
+    Col4 {
+        m: cols.m[r.clone()].try_into().expect("4"),
+        g: cols.g[r.clone()].try_into().expect("4"),
+        p: cols.p[r].try_into().expect("4"),
     }
 }
 
@@ -463,9 +514,16 @@ struct Now {
     pinv: f64,
 }
 
+/// Index of w(i, j) in `syn` (e is `LANE` further).
 #[inline(always)]
-fn slot(nb: usize, i: usize, j: usize) -> usize {
-    (i * nb + j / LANE) * 2 * LANE + j % LANE
+fn slot(n_pre: usize, i: usize, j: usize) -> usize {
+    ((j / LANE) * n_pre + i) * 2 * LANE + j % LANE
+}
+
+/// Index of presence(i, j).
+#[inline(always)]
+fn pslot(n_pre: usize, i: usize, j: usize) -> usize {
+    ((j / LANE) * n_pre + i) * LANE + j % LANE
 }
 
 /// One synapse from mark (m, G[m], D^(−m)) to the present.
@@ -481,74 +539,143 @@ fn advance(w: f64, e: f64, m: f64, gm: f64, pm: f64, now: &Now, rule: &Rule) -> 
     (w, e)
 }
 
-/// Row touch: brings one row (`row`, its `nb × 8` values) to the present;
-/// with `LTD` adds `a_minus × x_post_j`; with `DELIVER` adds `gain × w` to
-/// `syn`. `pres` is the row's presence (only read when `MASKED`).
+/// One line (4 synapses of one row) to the present; with `LTD` adds
+/// `a_minus × x_post`; with `DELIVER` adds `gain × w` to `syn`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn touch_row<const LTD: bool, const DELIVER: bool, const MASKED: bool>(
-    row: &mut [f64],
-    pres: &[f64],
+fn line_generic<const LTD: bool, const DELIVER: bool, const MASKED: bool>(
+    line: &mut [f64; 2 * LANE],
+    pr: &[f64; LANE],
     (rm, rg, rp): (f64, f64, f64),
-    cols: &Marks,
+    c: &Col4,
     now: &Now,
     rule: &Rule,
-    x_post: &[f64],
-    syn: &mut [f64],
+    xp: &[f64; LANE],
+    sy: &mut [f64; LANE],
 ) {
-    let n = row.len() / 2;
-    let (wmin, wmax, am, gain) = (rule.w_min, rule.w_max, rule.a_minus, rule.gain);
-    let blocks = row
-        .chunks_exact_mut(2 * LANE)
-        .zip(cols.m[..n].chunks_exact(LANE))
-        .zip(cols.g[..n].chunks_exact(LANE))
-        .zip(cols.p[..n].chunks_exact(LANE))
-        .zip(x_post[..n].chunks_exact(LANE))
-        .zip(pres[..n].chunks_exact(LANE))
-        .zip(syn[..n].chunks_exact_mut(LANE));
-    for ((((((blk, cm), cg), cp), xp), pr), sy) in blocks {
-        for l in 0..LANE {
-            let newer = cm[l] > rm;
-            let m = if newer { cm[l] } else { rm };
-            let gm = if newer { cg[l] } else { rg };
-            let pm = if newer { cp[l] } else { rp };
-            let s = (now.g - gm) * pm;
-            let w0 = blk[l];
-            let e0 = blk[LANE + l];
-            let mut w = clip(w0 + e0 * s, wmin, wmax);
-            if MASKED && pr[l] == 0.0 {
-                w = w0;
-            }
-            let d = e0 * (now.pw * pm);
-            let d = if d.abs() < crate::engine::FLUSH_BELOW {
-                0.0
+    for l in 0..LANE {
+        let newer = c.m[l] > rm;
+        let m = if newer { c.m[l] } else { rm };
+        let gm = if newer { c.g[l] } else { rg };
+        let pm = if newer { c.p[l] } else { rp };
+        let s = (now.g - gm) * pm;
+        let w0 = line[l];
+        let e0 = line[LANE + l];
+        let mut w = clip(w0 + e0 * s, rule.w_min, rule.w_max);
+        if MASKED && pr[l] == 0.0 {
+            w = w0;
+        }
+        let d = flush(e0 * (now.pw * pm));
+        let mut e = if m == now.m { e0 } else { d };
+        if LTD {
+            if MASKED {
+                e += rule.a_minus * xp[l] * pr[l];
             } else {
-                d
-            };
-            let mut e = if m == now.m { e0 } else { d };
-            if LTD {
-                if MASKED {
-                    e += am * xp[l] * pr[l];
-                } else {
-                    e += am * xp[l];
-                }
+                e += rule.a_minus * xp[l];
             }
-            blk[l] = w;
-            blk[LANE + l] = e;
-            if DELIVER {
-                sy[l] += gain * w;
-            }
+        }
+        line[l] = w;
+        line[LANE + l] = e;
+        if DELIVER {
+            sy[l] += rule.gain * w;
         }
     }
 }
 
-/// [`touch_row`] for all-to-all projections with AVX2 intrinsics: the same
-/// IEEE operations in the same order (bit-identical to the generic code).
+/// [`line_generic`] (all-to-all) with AVX2 intrinsics: the same IEEE
+/// operations in the same order, so bit-identical.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
-fn touch_row_avx2<const LTD: bool, const DELIVER: bool>(
-    row: &mut [f64],
+#[inline]
+fn line_avx2<const LTD: bool, const DELIVER: bool>(
+    line: &mut [f64; 2 * LANE],
+    (rm, rg, rp): (f64, f64, f64),
+    c: &Col4,
+    now: &Now,
+    rule: &Rule,
+    xp: &[f64; LANE],
+    sy: &mut [f64; LANE],
+) {
+    use std::arch::x86_64::*;
+    // SAFETY: every pointer is to a fixed-size array of 4 or 8 f64.
+    unsafe {
+        let wp = line.as_mut_ptr();
+        let ep = wp.add(LANE);
+        let r = line_kernel::<LTD>(
+            _mm256_loadu_pd(wp),
+            _mm256_loadu_pd(ep),
+            _mm256_set1_pd(rm),
+            _mm256_set1_pd(rg),
+            _mm256_set1_pd(rp),
+            _mm256_loadu_pd(c.m.as_ptr()),
+            _mm256_loadu_pd(c.g.as_ptr()),
+            _mm256_loadu_pd(c.p.as_ptr()),
+            now,
+            rule,
+            _mm256_loadu_pd(xp.as_ptr()),
+        );
+        _mm256_storeu_pd(wp, r.0);
+        _mm256_storeu_pd(ep, r.1);
+        if DELIVER {
+            let sp = sy.as_mut_ptr();
+            let g = _mm256_set1_pd(rule.gain);
+            _mm256_storeu_pd(
+                sp,
+                _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(g, r.0)),
+            );
+        }
+    }
+}
+
+/// The AVX2 arithmetic of one line: returns (w, e).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn line_kernel<const LTD: bool>(
+    w0: std::arch::x86_64::__m256d,
+    e0: std::arch::x86_64::__m256d,
+    rm: std::arch::x86_64::__m256d,
+    rg: std::arch::x86_64::__m256d,
+    rp: std::arch::x86_64::__m256d,
+    cm: std::arch::x86_64::__m256d,
+    cg: std::arch::x86_64::__m256d,
+    cp: std::arch::x86_64::__m256d,
+    now: &Now,
+    rule: &Rule,
+    xp: std::arch::x86_64::__m256d,
+) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
+    let newer = _mm256_cmp_pd::<_CMP_GT_OQ>(cm, rm);
+    let m = _mm256_blendv_pd(rm, cm, newer);
+    let gm = _mm256_blendv_pd(rg, cg, newer);
+    let pm = _mm256_blendv_pd(rp, cp, newer);
+    let s = _mm256_mul_pd(_mm256_sub_pd(_mm256_set1_pd(now.g), gm), pm);
+    let mut w = _mm256_add_pd(w0, _mm256_mul_pd(e0, s));
+    let wmin = _mm256_set1_pd(rule.w_min);
+    let wmax = _mm256_set1_pd(rule.w_max);
+    w = _mm256_blendv_pd(w, wmin, _mm256_cmp_pd::<_CMP_LT_OQ>(w, wmin));
+    w = _mm256_blendv_pd(w, wmax, _mm256_cmp_pd::<_CMP_GT_OQ>(w, wmax));
+    let mut d = _mm256_mul_pd(e0, _mm256_mul_pd(_mm256_set1_pd(now.pw), pm));
+    let abs = _mm256_andnot_pd(_mm256_set1_pd(-0.0), d);
+    let tiny = _mm256_cmp_pd::<_CMP_LT_OQ>(abs, _mm256_set1_pd(crate::engine::FLUSH_BELOW));
+    d = _mm256_blendv_pd(d, _mm256_setzero_pd(), tiny);
+    let mut e = _mm256_blendv_pd(d, e0, _mm256_cmp_pd::<_CMP_EQ_OQ>(m, _mm256_set1_pd(now.m)));
+    if LTD {
+        e = _mm256_add_pd(e, _mm256_mul_pd(_mm256_set1_pd(rule.a_minus), xp));
+    }
+    (w, e)
+}
+
+/// A whole row with AVX2 (all-to-all): line b at `off + b × stride`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+fn row_avx2<const LTD: bool>(
+    syn_store: &mut [f64],
+    off: usize,
+    stride: usize,
     (rm, rg, rp): (f64, f64, f64),
     cols: &Marks,
     now: &Now,
@@ -557,60 +684,169 @@ fn touch_row_avx2<const LTD: bool, const DELIVER: bool>(
     syn: &mut [f64],
 ) {
     use std::arch::x86_64::*;
-    let n = row.len() / 2;
-    assert!(cols.m.len() >= n && cols.g.len() >= n && cols.p.len() >= n && x_post.len() >= n);
-    assert!(!DELIVER || syn.len() >= n);
-    let rm = _mm256_set1_pd(rm);
-    let rg = _mm256_set1_pd(rg);
-    let rp = _mm256_set1_pd(rp);
-    let now_m = _mm256_set1_pd(now.m);
-    let gn = _mm256_set1_pd(now.g);
-    let pwn = _mm256_set1_pd(now.pw);
-    let wmin = _mm256_set1_pd(rule.w_min);
-    let wmax = _mm256_set1_pd(rule.w_max);
-    let am = _mm256_set1_pd(rule.a_minus);
+    let nb = x_post.len() / LANE;
+    assert!(nb == 0 || off + (nb - 1) * stride + 2 * LANE <= syn_store.len());
+    assert!(syn.len() >= nb * LANE && cols.m.len() >= nb * LANE);
+    assert!(cols.g.len() >= nb * LANE && cols.p.len() >= nb * LANE);
+    const AHEAD: usize = 16;
+    let base = syn_store.as_mut_ptr();
+    let (rmv, rgv, rpv) = (_mm256_set1_pd(rm), _mm256_set1_pd(rg), _mm256_set1_pd(rp));
     let gain = _mm256_set1_pd(rule.gain);
-    let flush_v = _mm256_set1_pd(crate::engine::FLUSH_BELOW);
-    let sign = _mm256_set1_pd(-0.0);
-    let zero = _mm256_setzero_pd();
-    let rp_ = row.as_mut_ptr();
-    for b in 0..n / LANE {
-        // SAFETY: b·8 + 8 ≤ row.len() = 2n and b·4 + 4 ≤ n ≤ the length of
-        // every column array, x_post and syn (asserted above).
-        unsafe {
-            let wp = rp_.add(b * 2 * LANE);
-            let ep = wp.add(LANE);
-            let w0 = _mm256_loadu_pd(wp);
-            let e0 = _mm256_loadu_pd(ep);
-            let cm = _mm256_loadu_pd(cols.m.as_ptr().add(b * LANE));
-            let cg = _mm256_loadu_pd(cols.g.as_ptr().add(b * LANE));
-            let cp = _mm256_loadu_pd(cols.p.as_ptr().add(b * LANE));
-            let newer = _mm256_cmp_pd::<_CMP_GT_OQ>(cm, rm);
-            let m = _mm256_blendv_pd(rm, cm, newer);
-            let gm = _mm256_blendv_pd(rg, cg, newer);
-            let pm = _mm256_blendv_pd(rp, cp, newer);
-            let s = _mm256_mul_pd(_mm256_sub_pd(gn, gm), pm);
-            let mut w = _mm256_add_pd(w0, _mm256_mul_pd(e0, s));
-            w = _mm256_blendv_pd(w, wmin, _mm256_cmp_pd::<_CMP_LT_OQ>(w, wmin));
-            w = _mm256_blendv_pd(w, wmax, _mm256_cmp_pd::<_CMP_GT_OQ>(w, wmax));
-            let mut d = _mm256_mul_pd(e0, _mm256_mul_pd(pwn, pm));
-            let tiny = _mm256_cmp_pd::<_CMP_LT_OQ>(_mm256_andnot_pd(sign, d), flush_v);
-            d = _mm256_blendv_pd(d, zero, tiny);
-            let mut e = _mm256_blendv_pd(d, e0, _mm256_cmp_pd::<_CMP_EQ_OQ>(m, now_m));
-            if LTD {
-                let xp = _mm256_loadu_pd(x_post.as_ptr().add(b * LANE));
-                e = _mm256_add_pd(e, _mm256_mul_pd(am, xp));
-            }
-            _mm256_storeu_pd(wp, w);
-            _mm256_storeu_pd(ep, e);
-            if DELIVER {
-                let sp = syn.as_mut_ptr().add(b * LANE);
-                _mm256_storeu_pd(
-                    sp,
-                    _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(gain, w)),
+    // SAFETY: line b lies at off + b·stride, inside syn_store for b < nb
+    // (asserted); column arrays, x_post and syn hold nb·4 values (asserted);
+    // prefetches of any address are harmless (wrapping_add, never read).
+    unsafe {
+        for b in 0..AHEAD.min(nb) {
+            _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(off + b * stride) as *const i8);
+        }
+        for b in 0..nb {
+            if b + AHEAD < nb {
+                _mm_prefetch::<_MM_HINT_T0>(
+                    base.wrapping_add(off + (b + AHEAD) * stride) as *const i8
                 );
             }
+            let wp = base.add(off + b * stride);
+            let ep = wp.add(LANE);
+            let k = b * LANE;
+            let (w, e) = line_kernel::<LTD>(
+                _mm256_loadu_pd(wp),
+                _mm256_loadu_pd(ep),
+                rmv,
+                rgv,
+                rpv,
+                _mm256_loadu_pd(cols.m.as_ptr().add(k)),
+                _mm256_loadu_pd(cols.g.as_ptr().add(k)),
+                _mm256_loadu_pd(cols.p.as_ptr().add(k)),
+                now,
+                rule,
+                _mm256_loadu_pd(x_post.as_ptr().add(k)),
+            );
+            _mm256_storeu_pd(wp, w);
+            _mm256_storeu_pd(ep, e);
+            let sp = syn.as_mut_ptr().add(k);
+            _mm256_storeu_pd(
+                sp,
+                _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(gain, w)),
+            );
         }
+    }
+}
+
+/// A column (lane `l` of every line of a block) to the present, plus LTP.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn col_generic<const MASKED: bool>(
+    block: &mut [f64],
+    pres: &[f64],
+    l: usize,
+    (cm, cg, cp): (f64, f64, f64),
+    rows: &Marks,
+    now: &Now,
+    rule: &Rule,
+    x_pre: &[f64],
+) {
+    let n_pre = block.len() / (2 * LANE);
+    let (rm, rg, rp, xp) = (
+        &rows.m[..n_pre],
+        &rows.g[..n_pre],
+        &rows.p[..n_pre],
+        &x_pre[..n_pre],
+    );
+    for i in 0..n_pre {
+        let s = i * 2 * LANE + l;
+        let newer = rm[i] > cm;
+        let m = if newer { rm[i] } else { cm };
+        let gm = if newer { rg[i] } else { cg };
+        let pm = if newer { rp[i] } else { cp };
+        let (w, e) = advance(block[s], block[s + LANE], m, gm, pm, now, rule);
+        if MASKED {
+            let pr = pres[i * LANE + l];
+            if pr != 0.0 {
+                block[s] = w;
+            }
+            block[s + LANE] = e + rule.a_plus * xp[i] * pr;
+        } else {
+            block[s] = w;
+            block[s + LANE] = e + rule.a_plus * xp[i];
+        }
+    }
+}
+
+/// [`col_generic`] (all-to-all) with AVX-512 gathers and scatters, 8 lines
+/// at a time: the same IEEE operations, so bit-identical.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[allow(clippy::too_many_arguments)]
+fn col_avx512(
+    block: &mut [f64],
+    l: usize,
+    (cm, cg, cp): (f64, f64, f64),
+    rows: &Marks,
+    now: &Now,
+    rule: &Rule,
+    x_pre: &[f64],
+) {
+    use std::arch::x86_64::*;
+    let n_pre = block.len() / (2 * LANE);
+    assert!(rows.m.len() >= n_pre && rows.g.len() >= n_pre && rows.p.len() >= n_pre);
+    assert!(x_pre.len() >= n_pre && l < LANE);
+    let full = n_pre / 8 * 8;
+    let idx = _mm512_setr_epi64(0, 8, 16, 24, 32, 40, 48, 56);
+    let cmv = _mm512_set1_pd(cm);
+    let cgv = _mm512_set1_pd(cg);
+    let cpv = _mm512_set1_pd(cp);
+    let gn = _mm512_set1_pd(now.g);
+    let pwn = _mm512_set1_pd(now.pw);
+    let nm = _mm512_set1_pd(now.m);
+    let wmin = _mm512_set1_pd(rule.w_min);
+    let wmax = _mm512_set1_pd(rule.w_max);
+    let ap = _mm512_set1_pd(rule.a_plus);
+    let fl = _mm512_set1_pd(crate::engine::FLUSH_BELOW);
+    let wbase = block.as_mut_ptr().wrapping_add(l);
+    // SAFETY: for i < full, lines i..i+8 are inside `block` (8 f64 each), so
+    // the gathered/scattered addresses wp + 8k and wp + 8k + 4 (k < 8) are in
+    // bounds; rows and x_pre hold n_pre values (asserted).
+    unsafe {
+        let mut i = 0;
+        while i < full {
+            let wp = wbase.add(i * 2 * LANE);
+            let ep = wp.add(LANE);
+            let w0 = _mm512_i64gather_pd::<8>(idx, wp as *const f64);
+            let e0 = _mm512_i64gather_pd::<8>(idx, ep as *const f64);
+            let rm = _mm512_loadu_pd(rows.m.as_ptr().add(i));
+            let rg = _mm512_loadu_pd(rows.g.as_ptr().add(i));
+            let rp = _mm512_loadu_pd(rows.p.as_ptr().add(i));
+            let newer = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(rm, cmv);
+            let m = _mm512_mask_blend_pd(newer, cmv, rm);
+            let gm = _mm512_mask_blend_pd(newer, cgv, rg);
+            let pm = _mm512_mask_blend_pd(newer, cpv, rp);
+            let s = _mm512_mul_pd(_mm512_sub_pd(gn, gm), pm);
+            let mut w = _mm512_add_pd(w0, _mm512_mul_pd(e0, s));
+            w = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(w, wmin), w, wmin);
+            w = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(w, wmax), w, wmax);
+            let d = _mm512_mul_pd(e0, _mm512_mul_pd(pwn, pm));
+            let tiny = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(d), fl);
+            let d = _mm512_mask_blend_pd(tiny, d, _mm512_setzero_pd());
+            let e = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(m, nm), d, e0);
+            let e = _mm512_add_pd(e, _mm512_mul_pd(ap, _mm512_loadu_pd(x_pre.as_ptr().add(i))));
+            _mm512_i64scatter_pd::<8>(wp, idx, w);
+            _mm512_i64scatter_pd::<8>(ep, idx, e);
+            i += 8;
+        }
+    }
+    // The remaining lines.
+    let tail = &mut block[full * 2 * LANE..];
+    let n_tail = n_pre - full;
+    for t in 0..n_tail {
+        let i = full + t;
+        let s = t * 2 * LANE + l;
+        let newer = rows.m[i] > cm;
+        let m = if newer { rows.m[i] } else { cm };
+        let gm = if newer { rows.g[i] } else { cg };
+        let pm = if newer { rows.p[i] } else { cp };
+        let (w, e) = advance(tail[s], tail[s + LANE], m, gm, pm, now, rule);
+        tail[s] = w;
+        tail[s + LANE] = e + rule.a_plus * x_pre[i];
     }
 }
 
@@ -637,8 +873,8 @@ impl LazyEngine {
     fn sync_all(&mut self) {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports the features the function enables.
+            if self.avx2 {
+                // SAFETY: `avx2` is set only when the CPU has AVX2.
                 unsafe { full_sync_avx2(self) };
                 return;
             }
@@ -661,8 +897,8 @@ impl SynapseEngine for LazyEngine {
         }
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports the features the function enables.
+            if self.avx2 {
+                // SAFETY: `avx2` is set only when the CPU has AVX2.
                 unsafe { pass_avx2(self, pre, post, x_pre, x_post, syn) };
                 return;
             }

@@ -535,6 +535,27 @@ impl Network {
     /// for the order) and returns the neurons that fired in it, population
     /// by population, ascending.
     pub fn step(&mut self) -> &[NeuronId] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU supports the features the function enables.
+                unsafe { step_avx512(self) };
+                return &self.spikes;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports the features the function enables.
+                unsafe { step_avx2(self) };
+                return &self.spikes;
+            }
+        }
+        self.step_inner();
+        &self.spikes
+    }
+
+    /// The step itself; compiled once per instruction set (the same IEEE
+    /// operations on every path, so the same bits).
+    #[inline(always)]
+    fn step_inner(&mut self) {
         let t = self.t;
         let Network {
             cfg,
@@ -645,7 +666,6 @@ impl Network {
             }
         }
         self.t = t + 1;
-        &self.spikes
     }
 
     /// Runs `ms` steps (spikes are counted per group and recorded in the
@@ -1073,6 +1093,18 @@ impl Network {
         }
         Ok(net)
     }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn step_avx512(net: &mut Network) {
+    net.step_inner()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn step_avx2(net: &mut Network) {
+    net.step_inner()
 }
 
 #[inline]
