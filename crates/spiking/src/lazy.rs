@@ -33,11 +33,14 @@
 //!
 //! A post spike touches its column (LTP), a pre spike its row (LTD, and the
 //! row's weights are delivered to the postsynaptic currents). Synapses are
-//! stored in 64-byte lines of 4 postsynaptic neurons, `[w × 4, e × 4]`,
-//! line (b, i) holding pre i and posts 4b..4b+4, in block-column-major order
-//! (all pre neurons of block 0, then block 1, ...): a column touch then
-//! reads consecutive lines (hardware-prefetch friendly), a row touch reads
-//! one line per block at a fixed stride (prefetched in software).
+//! stored in lines of 8 postsynaptic neurons, `[w × 8, e × 8]` (128 bytes),
+//! line (b, i) holding pre i and posts 8b..8b+8, in block-column-major
+//! order (all pre neurons of block 0, then block 1, ...): a column touch
+//! reads consecutive lines (with AVX-512 gathers and scatters, 8 rows at a
+//! time), a row touch one line per block at a fixed stride (prefetched, one
+//! AVX-512 or two AVX2 operations per line). The kernels exist in portable,
+//! AVX2 and AVX-512 forms, chosen at run time, doing the same IEEE
+//! operations in the same order (a test checks them bit for bit).
 //!
 //! The result equals the dense reference up to rounding (the products and
 //! sums are formed in another order): weights agree to ~1e-14 relative.
@@ -48,8 +51,10 @@ use crate::StateError;
 use crate::engine::{Rule, SynapseEngine, clip, flush};
 use crate::state::{Reader, Writer};
 
-/// Width of a block (postsynaptic neurons per 64-byte line).
-pub(crate) const LANE: usize = 4;
+/// Postsynaptic neurons per line.
+pub(crate) const LANE: usize = 8;
+/// f64 per line: `w × LANE` then `e × LANE` (128 bytes, two cache lines).
+const LINE: usize = 2 * LANE;
 /// Largest synchronisation window, in weight updates.
 const MAX_WINDOW: usize = 64;
 
@@ -130,6 +135,7 @@ fn detect_avx512() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx2")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -166,7 +172,7 @@ impl LazyEngine {
         exists: Option<&[bool]>,
     ) -> Self {
         let nb = padded(n_post) / LANE;
-        let mut syn = vec![0.0; n_pre * nb * 2 * LANE];
+        let mut syn = vec![0.0; n_pre * nb * LINE];
         let present = exists.map(|m| {
             let mut p = vec![0.0; n_pre * nb * LANE];
             for i in 0..n_pre {
@@ -248,7 +254,7 @@ impl LazyEngine {
                 "lazy synchronisation mark past the present".into(),
             ));
         }
-        let syn = r.f64s("lazy synapses", n_pre * nb * 2 * LANE)?;
+        let syn = r.f64s("lazy synapses", n_pre * nb * LINE)?;
         e.win.base = base;
         e.win.k = k;
         e.win.sign = sign;
@@ -301,39 +307,64 @@ impl LazyEngine {
         let n_pre = self.n_pre;
         let rule = self.rule;
         for b in 0..self.nb {
-            let cm = col4(&self.cols, b);
-            let block = &mut self.syn[b * n_pre * 2 * LANE..(b + 1) * n_pre * 2 * LANE];
-            for (i, line) in block.chunks_exact_mut(2 * LANE).enumerate() {
+            let c = cols8(&self.cols, b);
+            for i in 0..n_pre {
+                let off = (b * n_pre + i) * LINE;
                 let rm = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
-                let line: &mut [f64; 2 * LANE] = line.try_into().expect("line of 8");
+                let mut sink = [0.0; LANE];
                 match &self.present {
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `avx512` is set only when the CPU has AVX-512F.
+                    None if self.avx512 => unsafe {
+                        line_avx512::<false, false>(
+                            &mut self.syn,
+                            off,
+                            rm,
+                            &c,
+                            &now,
+                            &rule,
+                            &ZERO8,
+                            &mut sink,
+                        )
+                    },
                     #[cfg(target_arch = "x86_64")]
                     // SAFETY: `avx2` is set only when the CPU has AVX2.
                     None if self.avx2 => unsafe {
-                        line_avx2::<false, false>(line, rm, &cm, &now, &rule, &ZERO4, &mut [0.0; 4])
+                        line_avx2::<false, false>(
+                            &mut self.syn,
+                            off,
+                            rm,
+                            &c,
+                            &now,
+                            &rule,
+                            &ZERO8,
+                            &mut sink,
+                        )
                     },
                     None => line_generic::<false, false, false>(
-                        line,
-                        &ONE4,
+                        &mut self.syn,
+                        off,
+                        &ONE8,
                         rm,
-                        &cm,
+                        &c,
                         &now,
                         &rule,
-                        &ZERO4,
-                        &mut [0.0; 4],
+                        &ZERO8,
+                        &mut sink,
                     ),
                     Some(p) => {
                         let k = (b * n_pre + i) * LANE;
-                        let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("4");
+                        let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("8");
                         line_generic::<false, false, true>(
-                            line,
+                            &mut self.syn,
+                            off,
                             pr,
                             rm,
-                            &cm,
+                            &c,
                             &now,
                             &rule,
-                            &ZERO4,
-                            &mut [0.0; 4],
+                            &ZERO8,
+                            &mut sink,
                         )
                     }
                 }
@@ -370,7 +401,7 @@ impl LazyEngine {
         let n_pre = self.n_pre;
         let b = j / LANE;
         let l = j % LANE;
-        let block = &mut self.syn[b * n_pre * 2 * LANE..(b + 1) * n_pre * 2 * LANE];
+        let block = &mut self.syn[b * n_pre * LINE..(b + 1) * n_pre * LINE];
         match &self.present {
             None => {
                 #[cfg(target_arch = "x86_64")]
@@ -402,66 +433,94 @@ impl LazyEngine {
         let n_pre = self.n_pre;
         let plastic = self.rule.plastic;
         let rule = self.rule;
-        let stride = n_pre * 2 * LANE;
         let x_post = &x_post[..self.nb * LANE];
         let syn = &mut syn[..self.nb * LANE];
+        // Fetch the row's lines (one per block, a fixed stride apart).
         #[cfg(target_arch = "x86_64")]
-        if self.avx2 && self.present.is_none() {
-            // SAFETY: `avx2` is set only when the CPU has AVX2.
+        for b in 0..self.nb {
+            let p = self.syn.as_ptr().wrapping_add((b * n_pre + i) * LINE);
+            // SAFETY: a prefetch never faults and reads nothing.
             unsafe {
-                if plastic {
-                    row_avx2::<true>(
-                        &mut self.syn,
-                        i * 2 * LANE,
-                        stride,
-                        rm,
-                        &self.cols,
-                        &now,
-                        &rule,
-                        x_post,
-                        syn,
-                    )
-                } else {
-                    row_avx2::<false>(
-                        &mut self.syn,
-                        i * 2 * LANE,
-                        stride,
-                        rm,
-                        &self.cols,
-                        &now,
-                        &rule,
-                        x_post,
-                        syn,
-                    )
-                }
-            }
-            self.rows.m[i] = now.m;
-            self.rows.g[i] = now.g;
-            self.rows.p[i] = now.pinv;
-            return;
+                std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+                    p as *const i8,
+                )
+            };
         }
         for b in 0..self.nb {
-            let off = b * stride + i * 2 * LANE;
-            let line: &mut [f64; 2 * LANE] = (&mut self.syn[off..off + 2 * LANE])
-                .try_into()
-                .expect("line of 8");
-            let cm = col4(&self.cols, b);
-            let xp: &[f64; LANE] = x_post[b * LANE..b * LANE + LANE].try_into().expect("4");
-            let sy: &mut [f64; LANE] = (&mut syn[b * LANE..b * LANE + LANE]).try_into().expect("4");
+            let off = (b * n_pre + i) * LINE;
+            let c = cols8(&self.cols, b);
+            let xp: &[f64; LANE] = x_post[b * LANE..b * LANE + LANE].try_into().expect("8");
+            let sy: &mut [f64; LANE] = (&mut syn[b * LANE..b * LANE + LANE]).try_into().expect("8");
             match (&self.present, plastic) {
-                (None, true) => {
-                    line_generic::<true, true, false>(line, &ONE4, rm, &cm, &now, &rule, xp, sy)
-                }
-                (None, false) => {
-                    line_generic::<false, true, false>(line, &ONE4, rm, &cm, &now, &rule, xp, sy)
-                }
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `avx512` is set only when the CPU has AVX-512F.
+                (None, true) if self.avx512 => unsafe {
+                    line_avx512::<true, true>(&mut self.syn, off, rm, &c, &now, &rule, xp, sy)
+                },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `avx512` is set only when the CPU has AVX-512F.
+                (None, false) if self.avx512 => unsafe {
+                    line_avx512::<false, true>(&mut self.syn, off, rm, &c, &now, &rule, xp, sy)
+                },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `avx2` is set only when the CPU has AVX2.
+                (None, true) if self.avx2 => unsafe {
+                    line_avx2::<true, true>(&mut self.syn, off, rm, &c, &now, &rule, xp, sy)
+                },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: `avx2` is set only when the CPU has AVX2.
+                (None, false) if self.avx2 => unsafe {
+                    line_avx2::<false, true>(&mut self.syn, off, rm, &c, &now, &rule, xp, sy)
+                },
+                (None, true) => line_generic::<true, true, false>(
+                    &mut self.syn,
+                    off,
+                    &ONE8,
+                    rm,
+                    &c,
+                    &now,
+                    &rule,
+                    xp,
+                    sy,
+                ),
+                (None, false) => line_generic::<false, true, false>(
+                    &mut self.syn,
+                    off,
+                    &ONE8,
+                    rm,
+                    &c,
+                    &now,
+                    &rule,
+                    xp,
+                    sy,
+                ),
                 (Some(p), _) => {
                     let k = (b * n_pre + i) * LANE;
-                    let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("4");
+                    let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("8");
                     if plastic {
-                        line_generic::<true, true, true>(line, pr, rm, &cm, &now, &rule, xp, sy)
+                        line_generic::<true, true, true>(
+                            &mut self.syn,
+                            off,
+                            pr,
+                            rm,
+                            &c,
+                            &now,
+                            &rule,
+                            xp,
+                            sy,
+                        )
                     } else {
-                        line_generic::<false, true, true>(line, pr, rm, &cm, &now, &rule, xp, sy)
+                        line_generic::<false, true, true>(
+                            &mut self.syn,
+                            off,
+                            pr,
+                            rm,
+                            &c,
+                            &now,
+                            &rule,
+                            xp,
+                            sy,
+                        )
                     }
                 }
             }
@@ -484,24 +543,24 @@ impl LazyEngine {
     }
 }
 
-const ZERO4: [f64; LANE] = [0.0; LANE];
-const ONE4: [f64; LANE] = [1.0; LANE];
+const ZERO8: [f64; LANE] = [0.0; LANE];
+const ONE8: [f64; LANE] = [1.0; LANE];
 
 /// Column marks of block b.
 #[derive(Debug, Clone, Copy)]
-struct Col4 {
+struct Cols8 {
     m: [f64; LANE],
     g: [f64; LANE],
     p: [f64; LANE],
 }
 
 #[inline(always)]
-fn col4(cols: &Marks, b: usize) -> Col4 {
+fn cols8(cols: &Marks, b: usize) -> Cols8 {
     let r = b * LANE..b * LANE + LANE;
-    Col4 {
-        m: cols.m[r.clone()].try_into().expect("4"),
-        g: cols.g[r.clone()].try_into().expect("4"),
-        p: cols.p[r].try_into().expect("4"),
+    Cols8 {
+        m: cols.m[r.clone()].try_into().expect("8"),
+        g: cols.g[r.clone()].try_into().expect("8"),
+        p: cols.p[r].try_into().expect("8"),
     }
 }
 
@@ -517,7 +576,7 @@ struct Now {
 /// Index of w(i, j) in `syn` (e is `LANE` further).
 #[inline(always)]
 fn slot(n_pre: usize, i: usize, j: usize) -> usize {
-    ((j / LANE) * n_pre + i) * 2 * LANE + j % LANE
+    ((j / LANE) * n_pre + i) * LINE + j % LANE
 }
 
 /// Index of presence(i, j).
@@ -539,20 +598,23 @@ fn advance(w: f64, e: f64, m: f64, gm: f64, pm: f64, now: &Now, rule: &Rule) -> 
     (w, e)
 }
 
-/// One line (4 synapses of one row) to the present; with `LTD` adds
-/// `a_minus × x_post`; with `DELIVER` adds `gain × w` to `syn`.
+/// One line (8 synapses of one row, at `syn[off..off + 16]`) to the
+/// present; with `LTD` adds `a_minus × x_post`; with `DELIVER` adds
+/// `gain × w` to `sy`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn line_generic<const LTD: bool, const DELIVER: bool, const MASKED: bool>(
-    line: &mut [f64; 2 * LANE],
+    syn: &mut [f64],
+    off: usize,
     pr: &[f64; LANE],
     (rm, rg, rp): (f64, f64, f64),
-    c: &Col4,
+    c: &Cols8,
     now: &Now,
     rule: &Rule,
     xp: &[f64; LANE],
     sy: &mut [f64; LANE],
 ) {
+    let line: &mut [f64; LINE] = (&mut syn[off..off + LINE]).try_into().expect("line of 16");
     for l in 0..LANE {
         let newer = c.m[l] > rm;
         let m = if newer { c.m[l] } else { rm };
@@ -582,66 +644,71 @@ fn line_generic<const LTD: bool, const DELIVER: bool, const MASKED: bool>(
     }
 }
 
-/// [`line_generic`] (all-to-all) with AVX2 intrinsics: the same IEEE
-/// operations in the same order, so bit-identical.
+/// [`line_generic`] (all-to-all) with AVX2 intrinsics, two halves of 4:
+/// the same IEEE operations in the same order, so bit-identical.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn line_avx2<const LTD: bool, const DELIVER: bool>(
-    line: &mut [f64; 2 * LANE],
+    syn: &mut [f64],
+    off: usize,
     (rm, rg, rp): (f64, f64, f64),
-    c: &Col4,
+    c: &Cols8,
     now: &Now,
     rule: &Rule,
     xp: &[f64; LANE],
     sy: &mut [f64; LANE],
 ) {
     use std::arch::x86_64::*;
-    // SAFETY: every pointer is to a fixed-size array of 4 or 8 f64.
+    let line: &mut [f64; LINE] = (&mut syn[off..off + LINE]).try_into().expect("line of 16");
+    // SAFETY: every pointer is into a fixed-size array of 8 or 16 f64.
     unsafe {
-        let wp = line.as_mut_ptr();
-        let ep = wp.add(LANE);
-        let r = line_kernel::<LTD>(
-            _mm256_loadu_pd(wp),
-            _mm256_loadu_pd(ep),
-            _mm256_set1_pd(rm),
-            _mm256_set1_pd(rg),
-            _mm256_set1_pd(rp),
-            _mm256_loadu_pd(c.m.as_ptr()),
-            _mm256_loadu_pd(c.g.as_ptr()),
-            _mm256_loadu_pd(c.p.as_ptr()),
-            now,
-            rule,
-            _mm256_loadu_pd(xp.as_ptr()),
-        );
-        _mm256_storeu_pd(wp, r.0);
-        _mm256_storeu_pd(ep, r.1);
-        if DELIVER {
-            let sp = sy.as_mut_ptr();
-            let g = _mm256_set1_pd(rule.gain);
-            _mm256_storeu_pd(
-                sp,
-                _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(g, r.0)),
+        for h in 0..2 {
+            let wp = line.as_mut_ptr().add(4 * h);
+            let ep = wp.add(LANE);
+            let (w, e) = kernel_avx2::<LTD>(
+                _mm256_loadu_pd(wp),
+                _mm256_loadu_pd(ep),
+                (_mm256_set1_pd(rm), _mm256_set1_pd(rg), _mm256_set1_pd(rp)),
+                (
+                    _mm256_loadu_pd(c.m.as_ptr().add(4 * h)),
+                    _mm256_loadu_pd(c.g.as_ptr().add(4 * h)),
+                    _mm256_loadu_pd(c.p.as_ptr().add(4 * h)),
+                ),
+                now,
+                rule,
+                _mm256_loadu_pd(xp.as_ptr().add(4 * h)),
             );
+            _mm256_storeu_pd(wp, w);
+            _mm256_storeu_pd(ep, e);
+            if DELIVER {
+                let sp = sy.as_mut_ptr().add(4 * h);
+                let g = _mm256_set1_pd(rule.gain);
+                _mm256_storeu_pd(sp, _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(g, w)));
+            }
         }
     }
 }
 
-/// The AVX2 arithmetic of one line: returns (w, e).
+/// The AVX2 arithmetic of 4 synapses: returns (w, e).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
 #[inline]
-fn line_kernel<const LTD: bool>(
+#[allow(clippy::type_complexity)]
+fn kernel_avx2<const LTD: bool>(
     w0: std::arch::x86_64::__m256d,
     e0: std::arch::x86_64::__m256d,
-    rm: std::arch::x86_64::__m256d,
-    rg: std::arch::x86_64::__m256d,
-    rp: std::arch::x86_64::__m256d,
-    cm: std::arch::x86_64::__m256d,
-    cg: std::arch::x86_64::__m256d,
-    cp: std::arch::x86_64::__m256d,
+    (rm, rg, rp): (
+        std::arch::x86_64::__m256d,
+        std::arch::x86_64::__m256d,
+        std::arch::x86_64::__m256d,
+    ),
+    (cm, cg, cp): (
+        std::arch::x86_64::__m256d,
+        std::arch::x86_64::__m256d,
+        std::arch::x86_64::__m256d,
+    ),
     now: &Now,
     rule: &Rule,
     xp: std::arch::x86_64::__m256d,
@@ -668,66 +735,65 @@ fn line_kernel<const LTD: bool>(
     (w, e)
 }
 
-/// A whole row with AVX2 (all-to-all): line b at `off + b × stride`.
+/// [`line_generic`] (all-to-all) with AVX-512 intrinsics, 8 at once: the
+/// same IEEE operations in the same order, so bit-identical.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx512f")]
 #[allow(clippy::too_many_arguments)]
-fn row_avx2<const LTD: bool>(
-    syn_store: &mut [f64],
+#[inline]
+fn line_avx512<const LTD: bool, const DELIVER: bool>(
+    syn: &mut [f64],
     off: usize,
-    stride: usize,
     (rm, rg, rp): (f64, f64, f64),
-    cols: &Marks,
+    c: &Cols8,
     now: &Now,
     rule: &Rule,
-    x_post: &[f64],
-    syn: &mut [f64],
+    xp: &[f64; LANE],
+    sy: &mut [f64; LANE],
 ) {
     use std::arch::x86_64::*;
-    let nb = x_post.len() / LANE;
-    assert!(nb == 0 || off + (nb - 1) * stride + 2 * LANE <= syn_store.len());
-    assert!(syn.len() >= nb * LANE && cols.m.len() >= nb * LANE);
-    assert!(cols.g.len() >= nb * LANE && cols.p.len() >= nb * LANE);
-    const AHEAD: usize = 16;
-    let base = syn_store.as_mut_ptr();
-    let (rmv, rgv, rpv) = (_mm256_set1_pd(rm), _mm256_set1_pd(rg), _mm256_set1_pd(rp));
-    let gain = _mm256_set1_pd(rule.gain);
-    // SAFETY: line b lies at off + b·stride, inside syn_store for b < nb
-    // (asserted); column arrays, x_post and syn hold nb·4 values (asserted);
-    // prefetches of any address are harmless (wrapping_add, never read).
+    let line: &mut [f64; LINE] = (&mut syn[off..off + LINE]).try_into().expect("line of 16");
+    // SAFETY: every pointer is into a fixed-size array of 8 or 16 f64.
     unsafe {
-        for b in 0..AHEAD.min(nb) {
-            _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(off + b * stride) as *const i8);
+        let wp = line.as_mut_ptr();
+        let ep = wp.add(LANE);
+        let w0 = _mm512_loadu_pd(wp);
+        let e0 = _mm512_loadu_pd(ep);
+        let (rm, rg, rp) = (_mm512_set1_pd(rm), _mm512_set1_pd(rg), _mm512_set1_pd(rp));
+        let cm = _mm512_loadu_pd(c.m.as_ptr());
+        let newer = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(cm, rm);
+        let m = _mm512_mask_blend_pd(newer, rm, cm);
+        let gm = _mm512_mask_blend_pd(newer, rg, _mm512_loadu_pd(c.g.as_ptr()));
+        let pm = _mm512_mask_blend_pd(newer, rp, _mm512_loadu_pd(c.p.as_ptr()));
+        let s = _mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd(now.g), gm), pm);
+        let mut w = _mm512_add_pd(w0, _mm512_mul_pd(e0, s));
+        let wmin = _mm512_set1_pd(rule.w_min);
+        let wmax = _mm512_set1_pd(rule.w_max);
+        w = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(w, wmin), w, wmin);
+        w = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(w, wmax), w, wmax);
+        let d = _mm512_mul_pd(e0, _mm512_mul_pd(_mm512_set1_pd(now.pw), pm));
+        let tiny = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(
+            _mm512_abs_pd(d),
+            _mm512_set1_pd(crate::engine::FLUSH_BELOW),
+        );
+        let d = _mm512_mask_blend_pd(tiny, d, _mm512_setzero_pd());
+        let mut e = _mm512_mask_blend_pd(
+            _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(m, _mm512_set1_pd(now.m)),
+            d,
+            e0,
+        );
+        if LTD {
+            e = _mm512_add_pd(
+                e,
+                _mm512_mul_pd(_mm512_set1_pd(rule.a_minus), _mm512_loadu_pd(xp.as_ptr())),
+            );
         }
-        for b in 0..nb {
-            if b + AHEAD < nb {
-                _mm_prefetch::<_MM_HINT_T0>(
-                    base.wrapping_add(off + (b + AHEAD) * stride) as *const i8
-                );
-            }
-            let wp = base.add(off + b * stride);
-            let ep = wp.add(LANE);
-            let k = b * LANE;
-            let (w, e) = line_kernel::<LTD>(
-                _mm256_loadu_pd(wp),
-                _mm256_loadu_pd(ep),
-                rmv,
-                rgv,
-                rpv,
-                _mm256_loadu_pd(cols.m.as_ptr().add(k)),
-                _mm256_loadu_pd(cols.g.as_ptr().add(k)),
-                _mm256_loadu_pd(cols.p.as_ptr().add(k)),
-                now,
-                rule,
-                _mm256_loadu_pd(x_post.as_ptr().add(k)),
-            );
-            _mm256_storeu_pd(wp, w);
-            _mm256_storeu_pd(ep, e);
-            let sp = syn.as_mut_ptr().add(k);
-            _mm256_storeu_pd(
-                sp,
-                _mm256_add_pd(_mm256_loadu_pd(sp), _mm256_mul_pd(gain, w)),
-            );
+        _mm512_storeu_pd(wp, w);
+        _mm512_storeu_pd(ep, e);
+        if DELIVER {
+            let sp = sy.as_mut_ptr();
+            let g = _mm512_set1_pd(rule.gain);
+            _mm512_storeu_pd(sp, _mm512_add_pd(_mm512_loadu_pd(sp), _mm512_mul_pd(g, w)));
         }
     }
 }
@@ -745,7 +811,7 @@ fn col_generic<const MASKED: bool>(
     rule: &Rule,
     x_pre: &[f64],
 ) {
-    let n_pre = block.len() / (2 * LANE);
+    let n_pre = block.len() / LINE;
     let (rm, rg, rp, xp) = (
         &rows.m[..n_pre],
         &rows.g[..n_pre],
@@ -753,7 +819,7 @@ fn col_generic<const MASKED: bool>(
         &x_pre[..n_pre],
     );
     for i in 0..n_pre {
-        let s = i * 2 * LANE + l;
+        let s = i * LINE + l;
         let newer = rm[i] > cm;
         let m = if newer { rm[i] } else { cm };
         let gm = if newer { rg[i] } else { cg };
@@ -787,11 +853,21 @@ fn col_avx512(
     x_pre: &[f64],
 ) {
     use std::arch::x86_64::*;
-    let n_pre = block.len() / (2 * LANE);
+    let n_pre = block.len() / LINE;
     assert!(rows.m.len() >= n_pre && rows.g.len() >= n_pre && rows.p.len() >= n_pre);
     assert!(x_pre.len() >= n_pre && l < LANE);
     let full = n_pre / 8 * 8;
-    let idx = _mm512_setr_epi64(0, 8, 16, 24, 32, 40, 48, 56);
+    let step = LINE as i64;
+    let idx = _mm512_setr_epi64(
+        0,
+        step,
+        2 * step,
+        3 * step,
+        4 * step,
+        5 * step,
+        6 * step,
+        7 * step,
+    );
     let cmv = _mm512_set1_pd(cm);
     let cgv = _mm512_set1_pd(cg);
     let cpv = _mm512_set1_pd(cp);
@@ -803,13 +879,13 @@ fn col_avx512(
     let ap = _mm512_set1_pd(rule.a_plus);
     let fl = _mm512_set1_pd(crate::engine::FLUSH_BELOW);
     let wbase = block.as_mut_ptr().wrapping_add(l);
-    // SAFETY: for i < full, lines i..i+8 are inside `block` (8 f64 each), so
-    // the gathered/scattered addresses wp + 8k and wp + 8k + 4 (k < 8) are in
-    // bounds; rows and x_pre hold n_pre values (asserted).
+    // SAFETY: for i < full, lines i..i+8 are inside `block` (LINE f64 each),
+    // so the gathered/scattered addresses wp + LINE·k and wp + LINE·k + LANE
+    // (k < 8) are in bounds; rows and x_pre hold n_pre values (asserted).
     unsafe {
         let mut i = 0;
         while i < full {
-            let wp = wbase.add(i * 2 * LANE);
+            let wp = wbase.add(i * LINE);
             let ep = wp.add(LANE);
             let w0 = _mm512_i64gather_pd::<8>(idx, wp as *const f64);
             let e0 = _mm512_i64gather_pd::<8>(idx, ep as *const f64);
@@ -835,11 +911,10 @@ fn col_avx512(
         }
     }
     // The remaining lines.
-    let tail = &mut block[full * 2 * LANE..];
-    let n_tail = n_pre - full;
-    for t in 0..n_tail {
+    let tail = &mut block[full * LINE..];
+    for t in 0..n_pre - full {
         let i = full + t;
-        let s = t * 2 * LANE + l;
+        let s = t * LINE + l;
         let newer = rows.m[i] > cm;
         let m = if newer { rows.m[i] } else { cm };
         let gm = if newer { rows.g[i] } else { cg };
@@ -869,10 +944,34 @@ fn full_sync_avx2(e: &mut LazyEngine) {
     e.full_sync()
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2")]
+fn pass_avx512(
+    e: &mut LazyEngine,
+    pre: &[u32],
+    post: &[u32],
+    x_pre: &[f64],
+    x_post: &[f64],
+    syn: &mut [f64],
+) {
+    e.pass(pre, post, x_pre, x_post, syn)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2")]
+fn full_sync_avx512(e: &mut LazyEngine) {
+    e.full_sync()
+}
+
 impl LazyEngine {
     fn sync_all(&mut self) {
         #[cfg(target_arch = "x86_64")]
         {
+            if self.avx512 {
+                // SAFETY: `avx512` is set only when the CPU has AVX-512F (and so AVX2).
+                unsafe { full_sync_avx512(self) };
+                return;
+            }
             if self.avx2 {
                 // SAFETY: `avx2` is set only when the CPU has AVX2.
                 unsafe { full_sync_avx2(self) };
@@ -897,6 +996,11 @@ impl SynapseEngine for LazyEngine {
         }
         #[cfg(target_arch = "x86_64")]
         {
+            if self.avx512 {
+                // SAFETY: `avx512` is set only when the CPU has AVX-512F (and so AVX2).
+                unsafe { pass_avx512(self, pre, post, x_pre, x_post, syn) };
+                return;
+            }
             if self.avx2 {
                 // SAFETY: `avx2` is set only when the CPU has AVX2.
                 unsafe { pass_avx2(self, pre, post, x_pre, x_post, syn) };

@@ -77,8 +77,8 @@
 //!
 //! # Noise
 //! [`rng`] documents the generator: 8 interleaved xoshiro256++ lanes and a
-//! vectorised Box–Muller transform with accurate polynomial ln/sin/cos,
-//! bit-identical on every x86-64 path. Population p uses stream p of the
+//! vectorised 1024-layer ziggurat (exact tail and wedges, tables built with
+//! the module's own exp/ln), bit-identical on every x86-64 path. Population p uses stream p of the
 //! seed, so its noise does not depend on other populations.
 //!
 //! # State format (version 1)
@@ -98,7 +98,7 @@
 //! | per population (name order) | v, u, drive, pending synaptic input, noise mean, noise std, trace: f64 × n each; forced-spike flags u8 × n; noise generator 4 × 8 u64 |
 //! | per projection (name order) | u8 mask flag (+ u8 × pre·post when not all-to-all); engine state |
 //! | dense engine state | w, e: f64 × pre·post each, row-major |
-//! | lazy engine state | u64 window base, u32 window position k, u8 segment sign, f64 × (k+1) prefix sums, u32 × pre row marks, u32 × padded(post) column marks, f64 × pre·padded(post)·2: 64-byte lines `[w×4, e×4]` of (pre i, posts 4b..4b+4) in the order (b, i) |
+//! | lazy engine state | u64 window base, u32 window position k, u8 segment sign, f64 × (k+1) prefix sums, u32 × pre row marks, u32 × padded(post) column marks, f64 × pre·padded(post)·2: lines `[w×8, e×8]` of (pre i, posts 8b..8b+8) in the order (b, i); padded(n) = n rounded up to a multiple of 8 |
 //!
 //! The raster is not part of the state. Decoding checks the envelope (kind,
 //! version, length, CRC-32), every length, and every value's range, and

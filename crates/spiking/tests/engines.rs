@@ -255,10 +255,12 @@ fn odd_sizes_and_long_silence() {
 }
 
 #[test]
-fn small_benchmark_network_3_s() {
+fn small_benchmark_network_identical_for_1_5_s() {
+    // The benchmark protocol on 40 -> 60 neurons: chaotic too (with this
+    // seed the trains part after 2.1 s), so compare the first 1.5 s.
     let mut d = benchmark_network(40, 60, 5, Engine::Dense).unwrap();
     let mut l = benchmark_network(40, 60, 5, Engine::Lazy).unwrap();
-    compare(&mut d, &mut l, 3000, |t, n| {
+    compare_exact(&mut d, &mut l, 1500, 1500, |t, n| {
         if t % 1000 == 500 {
             n.reward(1.0).unwrap();
         }

@@ -86,6 +86,12 @@ fn kolmogorov_smirnov_and_chi_square_against_the_normal_cdf() {
     // 81 degrees of freedom: the 0.001 critical value is about 124.
     eprintln!("chi-square {chi2:.1} with 81 degrees of freedom");
     assert!(chi2 < 124.0, "chi-square {chi2}");
+    // Beyond the ziggurat's tail start r = 4.0388: 5.371e-5 (about 225, sd 15).
+    let beyond_r = v.iter().filter(|x| x.abs() > 4.038_849_846_109_505).count();
+    assert!(
+        (beyond_r as f64 - n * 5.371e-5).abs() < 5.0 * 15.0,
+        "beyond r: {beyond_r}"
+    );
     // Tail mass beyond 4 sigma: 6.334e-5 (about 266 of 4.2M, sd 16).
     let tails = counts[0] + counts[81];
     assert!(
@@ -136,10 +142,10 @@ fn deterministic_from_seed() {
     assert_eq!(
         &z[..4],
         &[
-            0.008981034436115334,
-            0.31081537678108845,
-            -0.6293974741412354,
-            -0.07698169158418267
+            -0.3775182328061042,
+            0.11429222807021638,
+            -0.6013763031165239,
+            -0.6794390777172453
         ]
     );
 }
