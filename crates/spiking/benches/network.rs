@@ -1,29 +1,38 @@
 //! The full network with learning on, in the benchmark protocol (see
-//! `snn_nav_spiking::probe::benchmark_network`), at 1×, 10× and 100× the
-//! paper's synapse count, dense and lazy engines. Each iteration simulates
-//! one second (1000 steps); criterion reports the time per simulated second.
+//! `snn_nav_spiking::probe::benchmark_network`: dt 1 ms, sensory drive
+//! U(6, 16) + N(0, 3²) noise per ms, motor 4 + the same noise, reward +1
+//! once per simulated second), at 1×, 10× and 100× the paper's synapse
+//! count, lazy and dense engines. Each iteration simulates one second (1000
+//! steps); criterion reports wall time per simulated second.
+//!
+//! At 1000 → 2000 with gain 1 the motor neurons receive 10× the paper's
+//! input and fire at ~175 Hz; the `_gain0.1` case scales the gain by
+//! 100 / n_sensory so that they fire at the paper's ~10 Hz.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use snn_nav_spiking::Engine;
-use snn_nav_spiking::probe::{benchmark_network, run_benchmark_protocol};
+use snn_nav_spiking::probe::{benchmark_network_with_gain, run_benchmark_protocol};
 
 fn network(c: &mut Criterion) {
-    let sizes = [
-        ("1x_100to200", 100, 200),
-        ("10x_100to2000", 100, 2000),
-        ("100x_1000to2000", 1000, 2000),
+    let cases = [
+        ("1x_100to200", 100, 200, 1.0),
+        ("10x_100to2000", 100, 2000, 1.0),
+        ("100x_1000to2000", 1000, 2000, 1.0),
+        ("100x_1000to2000_gain0.1", 1000, 2000, 0.1),
     ];
-    for (name, ns, nm) in sizes {
+    for (name, ns, nm, gain) in cases {
+        let big = ns * nm > 200_000;
         let mut g = c.benchmark_group(format!("network_{name}"));
-        g.sample_size(if ns * nm > 200_000 { 10 } else { 30 });
-        g.measurement_time(Duration::from_secs(if ns * nm > 200_000 { 20 } else { 8 }));
+        g.sample_size(if big { 10 } else { 30 });
+        g.warm_up_time(Duration::from_secs(if big { 1 } else { 3 }));
+        g.measurement_time(Duration::from_secs(if big { 15 } else { 8 }));
         for engine in [Engine::Lazy, Engine::Dense] {
-            let mut net = benchmark_network(ns, nm, 1, engine).unwrap();
-            // Warm up past the first reward so dopamine is nonzero.
-            run_benchmark_protocol(&mut net, 2000);
+            let mut net = benchmark_network_with_gain(ns, nm, gain, 1, engine).unwrap();
+            // Past the first reward, so that dopamine is nonzero.
+            run_benchmark_protocol(&mut net, if big { 1000 } else { 2000 });
             g.bench_function(format!("{engine:?}_1s"), |b| {
                 b.iter(|| {
                     run_benchmark_protocol(&mut net, 1000);

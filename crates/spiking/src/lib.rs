@@ -70,10 +70,17 @@
 //!
 //! # Engines
 //! [`Engine::Dense`] is the reference: every synapse at every update, the
-//! canonical arithmetic exactly. [`Engine::Lazy`] (the default) brings a
-//! synapse up to date only when a spike touches it ([`lazy`] documents the
-//! scheme); it gives the same spikes and weights equal to ~1e-14 relative.
-//! Both pass the reference tests; `tests/engines.rs` compares them.
+//! canonical arithmetic exactly (a test checks it bit for bit against a
+//! direct transcription of the reference's update order).
+//! [`Engine::Lazy`] (the default) brings a synapse up to date only when a
+//! spike touches it ([`lazy`] documents the scheme): weights and
+//! eligibilities equal the dense engine's to ~1e-13 absolute (tests feed
+//! both the same spikes for 20-30 s), and both pass the reference tests to
+//! 1e-12. Whole networks give identical spike trains as long as the
+//! dynamics do not amplify 1e-14 differences; the benchmark protocol does
+//! (a one-ulp change of one drive current changes its spike train within
+//! 2 s), so there the engines agree spike for spike for the first seconds
+//! and statistically afterwards (`tests/engines.rs`).
 //!
 //! # Noise
 //! [`rng`] documents the generator: 8 interleaved xoshiro256++ lanes and a

@@ -258,8 +258,24 @@ pub fn benchmark_network(
     seed: u64,
     engine: Engine,
 ) -> Result<Network, ProbeError> {
+    benchmark_network_with_gain(n_sensory, n_motor, 1.0, seed, engine)
+}
+
+/// [`benchmark_network`] with another synaptic gain (the scaling benchmark
+/// uses `100 / n_sensory` to keep the motor neurons' input, and so their
+/// rate, as in the paper's network).
+pub fn benchmark_network_with_gain(
+    n_sensory: i64,
+    n_motor: i64,
+    gain: f64,
+    seed: u64,
+    engine: Engine,
+) -> Result<Network, ProbeError> {
     use rand::{Rng, SeedableRng};
-    let cfg = NetworkConfig::scaled(n_sensory, n_motor);
+    let mut cfg = NetworkConfig::scaled(n_sensory, n_motor);
+    for p in cfg.projections.values_mut() {
+        p.gain = gain;
+    }
     let mut net = Network::with_engine(&cfg, seed, engine)?;
     let sensory = net.population("sensory").expect("scaled() has it");
     let motor = net.population("motor").expect("scaled() has it");

@@ -500,3 +500,60 @@ fn noise_is_switched_per_group_at_run_time() {
     net.run(1000);
     assert_eq!(net.take_group_spike_counts().get("ML"), Some(0));
 }
+
+#[test]
+fn a_spike_reaches_its_target_one_step_later() {
+    // One pre neuron, one post neuron, a gain so strong that one spike makes
+    // the post neuron fire: it fires in the step after the pre spike.
+    let mut cfg = NetworkConfig::scaled(4, 2);
+    let p = cfg.projections.get_mut("sensory_to_motor").unwrap();
+    p.gain = 1000.0;
+    p.plastic = false;
+    for engine in ENGINES {
+        let mut net = Network::with_engine(&cfg, 1, engine).unwrap();
+        let s = net.population("sensory").unwrap();
+        let m = net.population("motor").unwrap();
+        net.run(10);
+        net.force_spike(NeuronId {
+            population: s,
+            index: 2,
+        })
+        .unwrap();
+        assert_eq!(
+            net.step(),
+            &[NeuronId {
+                population: s,
+                index: 2
+            }]
+        );
+        let next = net.step().to_vec();
+        assert_eq!(
+            next,
+            vec![
+                NeuronId {
+                    population: m,
+                    index: 0
+                },
+                NeuronId {
+                    population: m,
+                    index: 1
+                }
+            ]
+        );
+        assert!(net.step().is_empty());
+    }
+}
+
+#[test]
+fn reward_before_a_step_counts_for_that_steps_weight_update() {
+    use snn_nav_spiking::probe::{SynapseProtocol, synapse_trajectory};
+    // Reward before step 500 (an update step) moves w at 500; before 501,
+    // only at 505.
+    let mut p = SynapseProtocol::table_2(vec![10], vec![15], 510);
+    p.reward_ms = vec![500];
+    let a = synapse_trajectory(&p, Engine::Dense).unwrap();
+    p.reward_ms = vec![501];
+    let b = synapse_trajectory(&p, Engine::Dense).unwrap();
+    assert!(a.w[500] > 1.0 && a.w[499] == 1.0);
+    assert!(b.w[504] == 1.0 && b.w[505] > 1.0);
+}
