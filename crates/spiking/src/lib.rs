@@ -102,7 +102,7 @@
 //! | dopamine | f64 |
 //! | learning | u8 (0 frozen, 1 on) + f64 rate |
 //! | spike-count window start, counts per group | u64, u64 × groups |
-//! | per population (name order) | v, u, drive, pending synaptic input, noise mean, noise std, trace: f64 × n each; forced-spike flags u8 × n; noise generator 4 × 8 u64 |
+//! | per population (name order) | v, u, drive, pending synaptic input, noise mean, noise std, trace (before the end-of-step decay, which the engine applies at the start of the next step): f64 × n each; forced-spike flags u8 × n; noise generator 4 × 8 u64 |
 //! | per projection (name order) | u8 mask flag (+ u8 × pre·post when not all-to-all); engine state |
 //! | dense engine state | w, e: f64 × pre·post each, row-major |
 //! | lazy engine state | u64 window base, u32 window position k, u8 segment sign, f64 × (k+1) prefix sums, u32 × pre row marks, u32 × padded(post) column marks, f64 × pre·padded(post)·2: lines `[w×8, e×8]` of (pre i, posts 8b..8b+8) in the order (b, i); padded(n) = n rounded up to a multiple of 8 |

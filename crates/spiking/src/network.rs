@@ -6,7 +6,7 @@ use rand::{Rng, SeedableRng};
 use crate::config::{IzhikevichParams, NetworkConfig, TraceMode};
 use crate::engine::{DenseEngine, Engine, Rule, SynapseEngine, flush};
 use crate::lazy::{LazyEngine, padded};
-use crate::neuron::step_population;
+use crate::neuron::population_step;
 use crate::observe::{
     GroupCount, GroupCounts, GroupId, GroupInfo, GroupWeight, NeuronId, PopulationId, ProjectionId,
     Raster, RasterSpike,
@@ -70,7 +70,6 @@ struct Pop {
     noisy: bool,
     rng: NormalStream,
     z: Vec<f64>,
-    cur: Vec<f64>,
     fired_mask: Vec<u8>,
     forced: Vec<u32>,
     forced_flag: Vec<bool>,
@@ -242,7 +241,6 @@ impl Network {
                 noisy: false,
                 rng: NormalStream::new(seed, p as u64),
                 z: vec![0.0; n.div_ceil(BLOCK) * BLOCK],
-                cur: vec![0.0; n],
                 fired_mask: vec![0; n],
                 forced: Vec::new(),
                 forced_flag: vec![false; n],
@@ -570,49 +568,40 @@ impl Network {
             ..
         } = self;
         spikes.clear();
-        // 1-3. input currents, neuron update, spikes.
+        // (8 of the previous step: trace decay) and 1-3: input currents,
+        // neuron update, spikes, in one pass per population.
+        let td = cfg.plasticity.trace_decay_per_ms;
         for (p, pop) in pops.iter_mut().enumerate() {
             let n = pop.n;
-            let s = &mut syn[p][..n];
             if pop.noisy {
                 pop.rng.fill(&mut pop.z);
-                let (cur, d, m, sd, z) = (
-                    &mut pop.cur[..n],
-                    &pop.drive[..n],
-                    &pop.noise_mean[..n],
-                    &pop.noise_std[..n],
-                    &pop.z[..n],
-                );
-                for k in 0..n {
-                    cur[k] = d[k] + s[k] + (m[k] + sd[k] * z[k]);
-                }
-            } else {
-                let (cur, d, m) = (&mut pop.cur[..n], &pop.drive[..n], &pop.noise_mean[..n]);
-                for k in 0..n {
-                    cur[k] = d[k] + s[k] + m[k];
-                }
             }
-            s.fill(0.0);
-            step_population(
-                &mut pop.v,
-                &mut pop.u,
-                &pop.cur,
-                &mut pop.fired_mask,
-                &pop.params,
-            );
-            for &k in &pop.forced {
-                let k = k as usize;
-                if pop.fired_mask[k] == 0 {
-                    pop.fired_mask[k] = 1;
-                    pop.v[k] = pop.params.c;
-                    pop.u[k] += pop.params.d;
-                }
-                pop.forced_flag[k] = false;
-            }
-            pop.forced.clear();
             let f = &mut fired[p];
             f.clear();
-            collect_fired(&pop.fired_mask, f);
+            population_step(
+                &mut pop.v,
+                &mut pop.u,
+                &pop.drive,
+                &pop.noise_mean,
+                &pop.noise_std,
+                if pop.noisy { Some(&pop.z[..n]) } else { None },
+                &mut syn[p][..n],
+                &mut traces[p][..n],
+                td,
+                &pop.params,
+                &mut pop.fired_mask,
+                f,
+            );
+            for &k in &pop.forced {
+                let ku = k as usize;
+                if let Err(pos) = f.binary_search(&k) {
+                    f.insert(pos, k);
+                    pop.v[ku] = pop.params.c;
+                    pop.u[ku] += pop.params.d;
+                }
+                pop.forced_flag[ku] = false;
+            }
+            pop.forced.clear();
         }
         // 4-5. pairing (traces before this step's spikes), transmission.
         for pr in projs.iter_mut() {
@@ -643,11 +632,9 @@ impl Network {
                 pr.engine.get_mut().update(inc);
             }
         }
-        // 8. decays.
-        let td = cfg.plasticity.trace_decay_per_ms;
-        for (p, tr) in traces.iter_mut().enumerate() {
-            decay_traces(&mut tr[..pops[p].n], td);
-        }
+        // 8. decays (the traces' decay is done at the start of the next
+        // step, fused with the neuron update: equivalent, nothing reads them
+        // in between; `traces()` applies it).
         self.da = flush(self.da * cfg.dopamine.decay_per_ms);
         // 9. observation.
         for (p, f) in fired.iter().enumerate() {
@@ -725,10 +712,14 @@ impl Network {
         Ok(self.proj_ref(p)?.exists.as_deref())
     }
 
-    /// STDP traces of a population's neurons.
-    pub fn traces(&self, p: PopulationId) -> Result<&[f64], InputError> {
+    /// STDP traces of a population's neurons (after the last step's decay).
+    pub fn traces(&self, p: PopulationId) -> Result<Vec<f64>, InputError> {
         let pi = self.pop_index(p)?;
-        Ok(&self.traces[pi][..self.pops[pi].n])
+        let td = self.cfg.plasticity.trace_decay_per_ms;
+        Ok(self.traces[pi][..self.pops[pi].n]
+            .iter()
+            .map(|&x| flush(x * td))
+            .collect())
     }
 
     /// Membrane potentials v and recovery variables u of a population.
@@ -1105,33 +1096,4 @@ fn step_avx512(net: &mut Network) {
 #[target_feature(enable = "avx2")]
 fn step_avx2(net: &mut Network) {
     net.step_inner()
-}
-
-#[inline]
-fn collect_fired(mask: &[u8], out: &mut Vec<u32>) {
-    let mut chunks = mask.chunks_exact(8);
-    let mut base = 0u32;
-    for c in &mut chunks {
-        let word = u64::from_le_bytes(c.try_into().expect("chunk of 8"));
-        if word != 0 {
-            for (k, &b) in c.iter().enumerate() {
-                if b != 0 {
-                    out.push(base + k as u32);
-                }
-            }
-        }
-        base += 8;
-    }
-    for (k, &b) in chunks.remainder().iter().enumerate() {
-        if b != 0 {
-            out.push(base + k as u32);
-        }
-    }
-}
-
-#[inline]
-fn decay_traces(tr: &mut [f64], d: f64) {
-    for x in tr {
-        *x = flush(*x * d);
-    }
 }

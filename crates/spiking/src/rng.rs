@@ -467,7 +467,17 @@ fn layers(r: f64) -> (Tables, f64) {
     (Tables { x, r: rr, f }, closure)
 }
 
+/// The tail start found by [`bisect_r`] (a test checks it is still what
+/// the bisection gives), so that start-up does not pay the bisection.
+const R_BITS: u64 = 0x4010_27c8_4109_fad6;
+
 fn build_tables() -> Tables {
+    layers(f64::from_bits(R_BITS)).0
+}
+
+#[cfg(test)]
+/// The tail start r for which the layers close at the mode.
+fn bisect_r() -> f64 {
     // Bisection on r: too small a tail start leaves area over at the top.
     let (mut lo, mut hi) = (3.0f64, 5.5f64);
     for _ in 0..200 {
@@ -481,7 +491,7 @@ fn build_tables() -> Tables {
             hi = mid;
         }
     }
-    layers(hi).0
+    hi
 }
 
 /// `exp(−x²/2)` for finite x (0 below the smallest normal).
@@ -640,6 +650,11 @@ mod tests {
             unsafe { fill_avx512(&mut s, &mut x) };
             assert!(bits(&x) == bits(&want) && s == portable, "AVX-512");
         }
+    }
+
+    #[test]
+    fn stored_tail_start_is_the_bisection_result() {
+        assert_eq!(R_BITS, bisect_r().to_bits());
     }
 
     #[test]

@@ -27,7 +27,7 @@ fn assert_same(a: &Network, b: &Network) {
         let (va, ua) = a.membrane(p).unwrap();
         let (vb, ub) = b.membrane(p).unwrap();
         assert_eq!((bits(va), bits(ua)), (bits(vb), bits(ub)));
-        assert_eq!(bits(a.traces(p).unwrap()), bits(b.traces(p).unwrap()));
+        assert_eq!(bits(&a.traces(p).unwrap()), bits(&b.traces(p).unwrap()));
     }
 }
 
