@@ -279,6 +279,9 @@ mod tests {
         let mut lazy = LazyEngine::new(n_pre, n_post, rule, 1.0, exists.as_deref());
         let mut portable = lazy.clone();
         portable.force_portable();
+        let mut avx2 = lazy.clone();
+        avx2.force_avx2_at_most();
+        let mut sd = vec![0.0; padded(n_post)];
         let mut sc = vec![0.0; padded(n_post)];
         let mut rng = Lcg(7);
         let mut x_pre = vec![0.0; n_pre];
@@ -306,6 +309,9 @@ mod tests {
             sc.fill(0.0);
             portable.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sc);
             assert!(sb.iter().zip(&sc).all(|(a, b)| a.to_bits() == b.to_bits()));
+            sd.fill(0.0);
+            avx2.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sd);
+            assert!(sb.iter().zip(&sd).all(|(a, b)| a.to_bits() == b.to_bits()));
             for j in 0..n_post {
                 assert!(
                     (sa[j] - sb[j]).abs() <= 1e-9 * (1.0 + sa[j].abs()),
@@ -323,6 +329,7 @@ mod tests {
                 dense.update(inc);
                 lazy.update(inc);
                 portable.update(inc);
+                avx2.update(inc);
             }
             for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
                 *x = flush(*x * 0.99);

@@ -288,6 +288,12 @@ impl LazyEngine {
         self.avx512 = false;
     }
 
+    /// Uses AVX2 at most (tests run the AVX2 kernels on AVX-512 machines).
+    #[cfg(test)]
+    pub(crate) fn force_avx2_at_most(&mut self) {
+        self.avx512 = false;
+    }
+
     #[inline(always)]
     fn now(&self) -> Now {
         let k = self.win.k as usize;
