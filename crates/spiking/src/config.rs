@@ -16,6 +16,9 @@ use crate::error::ConfigError;
 
 /// Largest population accepted (neurons).
 pub const MAX_POPULATION_SIZE: i64 = 1 << 20;
+/// Largest current one spike may inject (`|gain × w_max|`), far beyond any
+/// useful value; keeps the summed input finite.
+pub const MAX_SPIKE_CURRENT: f64 = 1e6;
 /// Largest projection accepted (pre × post synapse slots).
 pub const MAX_PROJECTION_SYNAPSES: u64 = 1 << 27;
 
@@ -130,7 +133,8 @@ pub struct PlasticityConfig {
     pub a_plus: f64,
     /// LTD factor: a pre spike adds `a_minus × x_post` to eligibility.
     pub a_minus: f64,
-    /// Factor applied to every eligibility after each weight update, in (0, 1].
+    /// Factor applied to every eligibility after each weight update, in
+    /// [1e-6, 1].
     pub eligibility_decay: f64,
     /// Weights are updated every this many ms (at steps t with t % period == 0).
     pub update_period_ms: i64,
@@ -303,6 +307,15 @@ impl NetworkConfig {
                     format!("must be >= w_min ({}), got {}", pr.w_min, pr.w_max),
                 ));
             }
+            if (pr.gain * pr.w_max).abs() > MAX_SPIKE_CURRENT {
+                return Err(err(
+                    format!("{f}.gain"),
+                    format!(
+                        "gain × w_max must be within ±{MAX_SPIKE_CURRENT} (one spike's current), got {}",
+                        pr.gain * pr.w_max
+                    ),
+                ));
+            }
             if pr.w_init < pr.w_min || pr.w_init > pr.w_max {
                 return Err(err(
                     format!("{f}.w_init"),
@@ -316,6 +329,12 @@ impl NetworkConfig {
             s.trace_decay_per_ms,
         )?;
         factor("network.plasticity.eligibility_decay", s.eligibility_decay)?;
+        if s.eligibility_decay < 1e-6 {
+            return Err(err(
+                "network.plasticity.eligibility_decay",
+                format!("must be >= 1e-6, got {}", s.eligibility_decay),
+            ));
+        }
         finite("network.plasticity.a_plus", s.a_plus)?;
         finite("network.plasticity.a_minus", s.a_minus)?;
         if s.update_period_ms < 1 || s.update_period_ms > 1_000_000 {

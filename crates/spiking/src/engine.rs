@@ -1,9 +1,9 @@
 //! Synapse engines: the storage and plasticity of one projection.
 //!
-//! Two implementations of [`SynapseEngine`] exist:
-//! - [`DenseEngine`], the reference: every synapse is updated at every weight
+//! Two implementations of one internal `SynapseEngine` trait exist (see [`Engine`]):
+//! - `DenseEngine`, the reference: every synapse is updated at every weight
 //!   update, exactly in the canonical per-step order;
-//! - [`crate::lazy::LazyEngine`], event driven: a synapse is brought up to
+//! - `LazyEngine` ([`crate::lazy`]), event driven: a synapse is brought up to
 //!   date only when a spike touches it (see that module for the scheme and
 //!   its error bound).
 //!

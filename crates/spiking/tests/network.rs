@@ -127,6 +127,16 @@ fn config_errors_name_the_field() {
     );
     check(&|c| c.dopamine.min = 0.5, "network.dopamine.min", "<= 0");
     check(
+        &|c| c.projections.get_mut("sensory_to_motor").unwrap().gain = 1e300,
+        "network.projections.sensory_to_motor.gain",
+        "gain × w_max",
+    );
+    check(
+        &|c| c.plasticity.eligibility_decay = 1e-310,
+        "network.plasticity.eligibility_decay",
+        ">= 1e-6",
+    );
+    check(
         &|c| c.plasticity.update_period_ms = 0,
         "network.plasticity.update_period_ms",
         "[1",
