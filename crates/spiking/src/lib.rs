@@ -88,6 +88,17 @@
 //! the module's own exp/ln), bit-identical on every x86-64 path. Population p uses stream p of the
 //! seed, so its noise does not depend on other populations.
 //!
+//! # Performance
+//! `cargo bench -p snn-nav-spiking` runs the paper's network (100 → 200,
+//! learning on) in the benchmark protocol of [`probe::benchmark_network`]
+//! and its 10× and 100× scalings, with both engines; the `speed` example is
+//! a quicker check. Single thread, no allocation in [`Network::step`],
+//! memory 16 bytes per synapse plus ~100 bytes per neuron. The hot loops
+//! (population update, noise, row and column touches, full
+//! synchronisations) have AVX-512, AVX2 and portable forms chosen at run
+//! time, bit-identical to each other (no FMA anywhere, so every IEEE
+//! operation rounds the same way; `target-cpu=native` is never needed).
+//!
 //! # State format (version 1)
 //! [`Network::encode`] returns a [`snn_nav_persist::seal`] envelope of kind
 //! [`STATE_KIND`] and version [`STATE_VERSION`] around this payload
