@@ -381,21 +381,57 @@ impl LazyEngine {
         self.win.sign = 0;
     }
 
-    /// The synapse (i, j) brought to the present, without storing it.
-    fn synced(&self, i: usize, j: usize) -> (f64, f64) {
-        let s = slot(self.n_pre, i, j);
-        let (w, e) = (self.syn[s], self.syn[s + LANE]);
-        let present = self
-            .present
-            .as_ref()
-            .is_none_or(|p| p[pslot(self.n_pre, i, j)] != 0.0);
-        let (m, gm, pm) = if self.cols.m[j] > self.rows.m[i] {
-            (self.cols.m[j], self.cols.g[j], self.cols.p[j])
-        } else {
-            (self.rows.m[i], self.rows.g[i], self.rows.p[i])
-        };
-        let (w2, e2) = advance(w, e, m, gm, pm, &self.now(), &self.rule);
-        (if present { w2 } else { w }, e2)
+    /// Weights (`w`) or eligibilities brought to the present, row-major.
+    fn synced_copy(&self, w: bool) -> Vec<f64> {
+        let mut out = vec![0.0; self.n_pre * self.n_post];
+        #[cfg(target_arch = "x86_64")]
+        if self.avx512 {
+            // SAFETY: `avx512` is set only when the CPU has AVX-512F.
+            unsafe { synced_copy_avx512(self, w, &mut out) };
+            return out;
+        }
+        self.synced_all(|k, wv, ev| out[k] = if w { wv } else { ev });
+        out
+    }
+
+    /// Every synapse brought to the present, without storing it:
+    /// `f(i × n_post + j, w, e)`, in memory order, with the same kernels as a
+    /// full synchronisation (so the same values).
+    #[inline(always)]
+    fn synced_all(&self, mut f: impl FnMut(usize, f64, f64)) {
+        let now = self.now();
+        let (n_pre, n_post) = (self.n_pre, self.n_post);
+        for b in 0..self.nb {
+            let c = cols8(&self.cols, b);
+            for i in 0..n_pre {
+                let off = (b * n_pre + i) * LINE;
+                let mut line: [f64; LINE] = self.syn[off..off + LINE].try_into().expect("16");
+                let rm = (self.rows.m[i], self.rows.g[i], self.rows.p[i]);
+                let mut sink = [0.0; LANE];
+                match &self.present {
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `avx512` is set only when the CPU has AVX-512F.
+                    None if self.avx512 => unsafe {
+                        line_avx512::<false, false>(
+                            &mut line, 0, rm, &c, &now, &self.rule, &ZERO8, &mut sink,
+                        )
+                    },
+                    None => line_generic::<false, false, false>(
+                        &mut line, 0, &ONE8, rm, &c, &now, &self.rule, &ZERO8, &mut sink,
+                    ),
+                    Some(p) => {
+                        let k = (b * n_pre + i) * LANE;
+                        let pr: &[f64; LANE] = p[k..k + LANE].try_into().expect("8");
+                        line_generic::<false, false, true>(
+                            &mut line, 0, pr, rm, &c, &now, &self.rule, &ZERO8, &mut sink,
+                        )
+                    }
+                }
+                for l in 0..LANE.min(n_post.saturating_sub(b * LANE)) {
+                    f(i * n_post + b * LANE + l, line[l], line[LANE + l]);
+                }
+            }
+        }
     }
 
     /// Column touch (a post spike): brings column `j` to the present and
@@ -945,6 +981,12 @@ fn pass_avx2(
 }
 
 #[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2")]
+fn synced_copy_avx512(e: &LazyEngine, w: bool, out: &mut [f64]) {
+    e.synced_all(|k, wv, ev| out[k] = if w { wv } else { ev });
+}
+
+#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn full_sync_avx2(e: &mut LazyEngine) {
     e.full_sync()
@@ -1049,23 +1091,11 @@ impl SynapseEngine for LazyEngine {
     }
 
     fn weights(&self) -> Vec<f64> {
-        let mut out = Vec::with_capacity(self.n_pre * self.n_post);
-        for i in 0..self.n_pre {
-            for j in 0..self.n_post {
-                out.push(self.synced(i, j).0);
-            }
-        }
-        out
+        self.synced_copy(true)
     }
 
     fn eligibility(&self) -> Vec<f64> {
-        let mut out = Vec::with_capacity(self.n_pre * self.n_post);
-        for i in 0..self.n_pre {
-            for j in 0..self.n_post {
-                out.push(self.synced(i, j).1);
-            }
-        }
-        out
+        self.synced_copy(false)
     }
 
     fn encode(&self, w: &mut Writer) {
