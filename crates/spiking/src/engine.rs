@@ -1,0 +1,461 @@
+//! Synapse engines: the storage and plasticity of one projection.
+//!
+//! Two implementations of one internal `SynapseEngine` trait exist (see [`Engine`]):
+//! - `DenseEngine`, the reference: every synapse is updated at every weight
+//!   update, exactly in the canonical per-step order;
+//! - `LazyEngine` ([`crate::lazy`]), event driven: a synapse is brought up to
+//!   date only when a spike touches it (see that module for the scheme and
+//!   its error bound).
+//!
+//! Both are driven by the network with the same calls in the same order, so
+//! they can be compared step by step.
+
+use crate::StateError;
+use crate::state::{Reader, Writer};
+
+/// Eligibilities and traces whose magnitude falls below this after a decay
+/// are set to exactly 0, so that values left to decay (a silent group for
+/// minutes) never become subnormal, whose arithmetic is ~100× slower.
+/// Bound: a flushed eligibility e would have changed its weight by at most
+/// `rate × max|DA| × |e| / (1 − eligibility_decay)` over all future updates,
+/// i.e. ≤ 1.7 × 10⁻²⁰ with the Table 2 constants: less than half an ulp of
+/// any weight ≥ 2⁻⁹ (so such weights are bit-unaffected).
+pub const FLUSH_BELOW: f64 = 1.0 / 1_180_591_620_717_411_303_424.0; // 2^-70
+
+/// `x` clipped to `[lo, hi]` (x is never NaN here). Written with plain
+/// comparisons so that it vectorises; both engines use it.
+#[inline(always)]
+pub(crate) fn clip(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi { hi } else { x }
+}
+
+/// Applies [`FLUSH_BELOW`].
+#[inline(always)]
+pub(crate) fn flush(x: f64) -> f64 {
+    if x.abs() < FLUSH_BELOW { 0.0 } else { x }
+}
+
+/// The constants of one projection's rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Rule {
+    pub a_plus: f64,
+    pub a_minus: f64,
+    pub decay: f64,
+    pub w_min: f64,
+    pub w_max: f64,
+    pub gain: f64,
+    pub plastic: bool,
+}
+
+/// One projection's synapses.
+pub(crate) trait SynapseEngine {
+    /// The pairing of one step and the transmission of its presynaptic
+    /// spikes: for each post spike j (ascending) `e_ij += a_plus × x_pre_i`
+    /// for all i; then for each pre spike i (ascending) `e_ij += a_minus ×
+    /// x_post_j` for all j (plastic projections only); then for each pre
+    /// spike i (ascending) `syn_j += gain × w_ij` with the weights as they
+    /// stand (before this step's weight update). `x_pre`/`x_post` are the
+    /// traces before this step's spikes; `x_post` and `syn` are padded to
+    /// a multiple of 4 with zeros.
+    fn pair_and_transmit(
+        &mut self,
+        pre: &[u32],
+        post: &[u32],
+        x_pre: &[f64],
+        x_post: &[f64],
+        syn: &mut [f64],
+    );
+    /// The weight update of a step with `t % period == 0`:
+    /// `w ← clip(w + inc × e)` unless `inc` is `None` (frozen), then
+    /// `e ← e × decay` in both cases.
+    fn update(&mut self, inc: Option<f64>);
+    /// Current weights, row-major pre × post (0 where no synapse).
+    fn weights(&self) -> Vec<f64>;
+    /// Current eligibilities, row-major pre × post.
+    fn eligibility(&self) -> Vec<f64>;
+    /// Writes the engine's complete state.
+    fn encode(&self, w: &mut Writer);
+}
+
+/// Which synapse engine a network uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Engine {
+    /// The reference: canonical per-step arithmetic on every synapse.
+    Dense,
+    /// Event driven (the default): synapses are brought up to date when a
+    /// spike touches them; same spikes, weights within ~1e-14 relative.
+    #[default]
+    Lazy,
+}
+
+/// The reference engine.
+#[derive(Debug, Clone)]
+pub(crate) struct DenseEngine {
+    n_pre: usize,
+    n_post: usize,
+    rule: Rule,
+    w: Vec<f64>,
+    e: Vec<f64>,
+    exists: Option<Vec<bool>>,
+}
+
+impl DenseEngine {
+    pub(crate) fn new(
+        n_pre: usize,
+        n_post: usize,
+        rule: Rule,
+        w_init: f64,
+        exists: Option<Vec<bool>>,
+    ) -> Self {
+        let w = match &exists {
+            None => vec![w_init; n_pre * n_post],
+            Some(m) => m.iter().map(|&x| if x { w_init } else { 0.0 }).collect(),
+        };
+        DenseEngine {
+            n_pre,
+            n_post,
+            rule,
+            w,
+            e: vec![0.0; n_pre * n_post],
+            exists,
+        }
+    }
+
+    pub(crate) fn decode(
+        r: &mut Reader,
+        n_pre: usize,
+        n_post: usize,
+        rule: Rule,
+        exists: Option<Vec<bool>>,
+    ) -> Result<Self, StateError> {
+        let n = n_pre * n_post;
+        let w = r.f64s("dense weights", n)?;
+        let e = r.f64s("dense eligibility", n)?;
+        check_weights(&w, &e, &rule, exists.as_deref())?;
+        Ok(DenseEngine {
+            n_pre,
+            n_post,
+            rule,
+            w,
+            e,
+            exists,
+        })
+    }
+}
+
+/// Checks decoded weights and eligibilities.
+pub(crate) fn check_weights(
+    w: &[f64],
+    e: &[f64],
+    rule: &Rule,
+    exists: Option<&[bool]>,
+) -> Result<(), StateError> {
+    for (k, (&w, &e)) in w.iter().zip(e).enumerate() {
+        let present = exists.is_none_or(|m| m[k]);
+        if present && !(w >= rule.w_min && w <= rule.w_max) {
+            return Err(StateError::Malformed(format!(
+                "weight {k} is {w}, outside [{}, {}]",
+                rule.w_min, rule.w_max
+            )));
+        }
+        if !present && (w != 0.0 || e != 0.0) {
+            return Err(StateError::Malformed(format!(
+                "absent synapse {k} has weight {w} / eligibility {e}"
+            )));
+        }
+        if !e.is_finite() {
+            return Err(StateError::Malformed(format!("eligibility {k} is {e}")));
+        }
+    }
+    Ok(())
+}
+
+impl SynapseEngine for DenseEngine {
+    fn pair_and_transmit(
+        &mut self,
+        pre: &[u32],
+        post: &[u32],
+        x_pre: &[f64],
+        x_post: &[f64],
+        syn: &mut [f64],
+    ) {
+        let np = self.n_post;
+        let r = self.rule;
+        if r.plastic {
+            for &j in post {
+                let j = j as usize;
+                for i in 0..self.n_pre {
+                    let k = i * np + j;
+                    if self.exists.as_ref().is_none_or(|m| m[k]) {
+                        self.e[k] += r.a_plus * x_pre[i];
+                    }
+                }
+            }
+            for &i in pre {
+                let i = i as usize;
+                for j in 0..np {
+                    let k = i * np + j;
+                    if self.exists.as_ref().is_none_or(|m| m[k]) {
+                        self.e[k] += r.a_minus * x_post[j];
+                    }
+                }
+            }
+        }
+        for &i in pre {
+            let row = &self.w[i as usize * np..(i as usize + 1) * np];
+            for (s, &w) in syn[..np].iter_mut().zip(row) {
+                *s += r.gain * w;
+            }
+        }
+    }
+
+    fn update(&mut self, inc: Option<f64>) {
+        let r = self.rule;
+        if !r.plastic {
+            return;
+        }
+        if let Some(inc) = inc {
+            for (k, (w, &e)) in self.w.iter_mut().zip(&self.e).enumerate() {
+                if self.exists.as_ref().is_none_or(|m| m[k]) {
+                    *w = clip(*w + inc * e, r.w_min, r.w_max);
+                }
+            }
+        }
+        for e in &mut self.e {
+            *e = flush(*e * r.decay);
+        }
+    }
+
+    fn weights(&self) -> Vec<f64> {
+        self.w.clone()
+    }
+
+    fn eligibility(&self) -> Vec<f64> {
+        self.e.clone()
+    }
+
+    fn encode(&self, w: &mut Writer) {
+        w.f64s(&self.w);
+        w.f64s(&self.e);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The two engines fed the very same spikes (so that the network's
+    //! chaotic amplification of rounding differences plays no part): weights,
+    //! eligibilities and delivered currents agree within 1e-9 for long runs.
+
+    use super::*;
+    use crate::lazy::{LazyEngine, padded};
+
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Rates (Hz) per pre and post neuron as a function of time, reward
+    /// schedule and learning mode schedule.
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
+    fn replay(
+        n_pre: usize,
+        n_post: usize,
+        rule: Rule,
+        exists: Option<Vec<bool>>,
+        ms: u64,
+        rate_pre: &dyn Fn(u64, usize) -> f64,
+        rate_post: &dyn Fn(u64, usize) -> f64,
+        reward: &dyn Fn(u64) -> f64,
+        learning: &dyn Fn(u64) -> Option<f64>,
+    ) -> f64 {
+        let mut dense = DenseEngine::new(n_pre, n_post, rule, 1.0, exists.clone());
+        let mut lazy = LazyEngine::new(n_pre, n_post, rule, 1.0, exists.as_deref());
+        let mut portable = lazy.clone();
+        portable.force_portable();
+        let mut avx2 = lazy.clone();
+        avx2.force_avx2_at_most();
+        let mut sd = vec![0.0; padded(n_post)];
+        let mut sc = vec![0.0; padded(n_post)];
+        let mut rng = Lcg(7);
+        let mut x_pre = vec![0.0; n_pre];
+        let mut x_post = vec![0.0; padded(n_post)];
+        let mut sa = vec![0.0; padded(n_post)];
+        let mut sb = vec![0.0; padded(n_post)];
+        let mut da: f64 = 0.0;
+        let mut worst: f64 = 0.0;
+        let mut touches = 0usize;
+        for t in 0..ms {
+            da = (da + reward(t)).clamp(-1.0, 1.0);
+            let pre: Vec<u32> = (0..n_pre)
+                .filter(|&i| rng.next() < rate_pre(t, i) / 1000.0)
+                .map(|i| i as u32)
+                .collect();
+            let post: Vec<u32> = (0..n_post)
+                .filter(|&j| rng.next() < rate_post(t, j) / 1000.0)
+                .map(|j| j as u32)
+                .collect();
+            touches += pre.len() * n_post + post.len() * n_pre;
+            sa.fill(0.0);
+            sb.fill(0.0);
+            dense.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sa);
+            lazy.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sb);
+            sc.fill(0.0);
+            portable.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sc);
+            assert!(sb.iter().zip(&sc).all(|(a, b)| a.to_bits() == b.to_bits()));
+            sd.fill(0.0);
+            avx2.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sd);
+            assert!(sb.iter().zip(&sd).all(|(a, b)| a.to_bits() == b.to_bits()));
+            for j in 0..n_post {
+                assert!(
+                    (sa[j] - sb[j]).abs() <= 1e-9 * (1.0 + sa[j].abs()),
+                    "current {j} at {t}"
+                );
+            }
+            for &i in &pre {
+                x_pre[i as usize] = 1.0;
+            }
+            for &j in &post {
+                x_post[j as usize] = 1.0;
+            }
+            if t.is_multiple_of(5) {
+                let inc = learning(t).map(|rate| rate * da);
+                dense.update(inc);
+                lazy.update(inc);
+                portable.update(inc);
+                avx2.update(inc);
+            }
+            for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
+                *x = flush(*x * 0.99);
+            }
+            da = flush(da * 0.995);
+            if t % 499 == 0 || t == ms - 1 {
+                let (wa, wb) = (dense.weights(), lazy.weights());
+                let (ea, eb) = (dense.eligibility(), lazy.eligibility());
+                let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<u64>>();
+                assert!(
+                    bits(portable.weights()) == bits(wb.clone()),
+                    "SIMD vs portable at {t}"
+                );
+                assert!(
+                    bits(portable.eligibility()) == bits(eb.clone()),
+                    "SIMD vs portable at {t}"
+                );
+                for k in 0..wa.len() {
+                    let d = (wa[k] - wb[k]).abs();
+                    worst = worst.max(d);
+                    assert!(d <= 1e-9, "w[{k}] at {t}: {} vs {}", wa[k], wb[k]);
+                    assert!(
+                        (ea[k] - eb[k]).abs() <= 1e-9 * (1.0 + ea[k].abs()),
+                        "e[{k}] at {t}"
+                    );
+                }
+            }
+        }
+        assert!(
+            touches > 100_000,
+            "protocol too quiet: {touches} synapse touches"
+        );
+        worst
+    }
+
+    fn table2(w_min: f64, w_max: f64) -> Rule {
+        Rule {
+            a_plus: 1.0,
+            a_minus: -1.1,
+            decay: 0.95,
+            w_min,
+            w_max,
+            gain: 1.0,
+            plastic: true,
+        }
+    }
+
+    #[test]
+    fn benchmark_like_spikes_for_20_s() {
+        let worst = replay(
+            100,
+            200,
+            table2(0.0, 4.0),
+            None,
+            20_000,
+            &|_, _| 22.0,
+            &|_, _| 10.0,
+            &|t| if t % 1000 == 500 { 1.0 } else { 0.0 },
+            &|_| Some(1.0),
+        );
+        eprintln!("largest weight difference {worst:e}");
+    }
+
+    #[test]
+    fn robot_like_spikes_for_30_s() {
+        // Groups of 25 switch on and off for seconds at a time; motor
+        // groups babble; rewards and punishments flip dopamine's sign; the
+        // learning rate changes and learning freezes for a while; weights
+        // saturate at both bounds.
+        let worst = replay(
+            100,
+            200,
+            table2(0.0, 4.0),
+            None,
+            30_000,
+            &|t, i| {
+                let g = i / 25;
+                let phase = (t / 1700 + g as u64 * 3) % 5;
+                if phase < 2 { 40.0 } else { 0.0 }
+            },
+            &|t, j| {
+                if (j < 100) == ((t / 2300) % 2 == 0) {
+                    25.0
+                } else {
+                    3.0
+                }
+            },
+            &|t| match t % 1300 {
+                100 => 1.0,
+                700 => -1.0,
+                900 => 0.4,
+                _ => 0.0,
+            },
+            &|t| match (t / 4000) % 4 {
+                1 => None,
+                2 => Some(3.0),
+                _ => Some(1.0),
+            },
+        );
+        eprintln!("largest weight difference {worst:e}");
+    }
+
+    #[test]
+    fn sparse_with_tight_bounds_and_odd_sizes() {
+        let mut rng = Lcg(3);
+        let exists: Vec<bool> = (0..37 * 53).map(|_| rng.next() < 0.4).collect();
+        replay(
+            37,
+            53,
+            table2(0.6, 1.3),
+            Some(exists),
+            20_000,
+            &|t, i| {
+                if (t / 900 + i as u64).is_multiple_of(3) {
+                    60.0
+                } else {
+                    5.0
+                }
+            },
+            &|_, j| 10.0 + j as f64,
+            &|t| match t % 700 {
+                50 => 1.0,
+                400 => -1.0,
+                _ => 0.0,
+            },
+            &|_| Some(2.0),
+        );
+    }
+}
