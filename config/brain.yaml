@@ -1,6 +1,54 @@
 # Parameters of the brain node (ROS 2 parameter file: `--params-file config/brain.yaml`).
 brain:
   ros__parameters:
+    # --- The node (crate snn-nav-brain-node) ---------------------------------
+    # lockstep: one control period per complete sensor frame (same stamp), as
+    # fast as it computes; realtime: one period per control_period of wall time.
+    time_mode: lockstep
+    phase: train                    # train (learn, babble) or test (frozen, background noise); also topic ~/phase
+    seed: 1                         # seed of the network and of exploration
+    control_period: 0.01            # s, must equal encoding.period_ms
+    sensor_timeout: 0.5             # s (wall), a silent sensor stops the robot and pauses learning
+    require_reward: true            # bool, lockstep: wait for the reward of each frame too
+    state_file: ""                  # path: load at start if it exists, save on shutdown ("": neither)
+    checkpoint:
+      dir: ""                       # directory of periodic checkpoints ("": none)
+      interval: 60.0                # s (simulated in lockstep), between checkpoints
+      keep: 3                       # count, checkpoints kept
+    group_weights_period: 1.0       # s (simulated), between ~/group_weights messages
+    # --- The brain (crate snn-nav-brain, struct BrainConfig) -----------------
+    groups:                         # network group names the brain drives and reads
+      target_left: tarL
+      target_right: tarR
+      obstacle_left: obsL
+      obstacle_right: obsR
+      motor_left: ML
+      motor_right: MR
+    encoding:
+      period_ms: 10                 # ms, sensors encoded and a command decoded once per period (paper: 10 ms)
+      target:
+        colour: [0.9, 0.1, 0.1]     # the target's colour [r, g, b] as the colour sensors report it
+        colour_tolerance: 0.2       # 1, largest per-channel difference still read as the target
+        current_seen: 6.0           # current into each target neuron when the target is seen at all
+        current_per_intensity: 30.0 # extra current per unit of colour intensity (intensity is in [0, 1])
+      obstacle:
+        near: 0.15                  # m, ultrasonic range at or below which the drive is full
+        far: 0.8                    # m, range at or beyond which there is no drive (linear in between)
+        current_max: 20.0           # current into each obstacle neuron at full drive
+      sensory_noise_std: 2.0        # per-ms Gaussian noise std on every sensory neuron (desynchronises them)
+    decoding:
+      base_speed: 0.12              # m/s, constant forward speed: the network steers
+      turn_gain: 6.0                # rad/s per unit of smoothed (MR - ML) spikes per neuron per period
+      max_angular: 1.5              # rad/s, largest commanded turn rate
+      smoothing: 0.3                # (0, 1], exponential smoothing of the spike difference per period
+    exploration:
+      motor_bias: 3.0               # constant current into every motor neuron (both phases)
+      babbling_std: 3.0             # training: std of the random extra current per motor group ("motor babbling")
+      babbling_hold_ms: 300         # ms a babbling draw is held
+      train_noise_std: 2.0          # training: per-ms Gaussian noise std on each motor neuron
+      background_noise_std: 2.0     # testing: per-ms Gaussian background noise std on each motor neuron, both sides alike
+    learning:
+      reward_scale: 1.0             # multiplies every reward before it enters dopamine
     # The spiking network (crates/spiking, NetworkConfig). Paper: Abubaker et al. 2023, Tables 1-3.
     network:
       # Populations of Izhikevich neurons, by name (numbered in name order).
@@ -35,7 +83,7 @@ brain:
           w_min: 0.0                 # dimensionless, lower weight bound
           w_max: 4.0                 # dimensionless, upper weight bound (Table 2: maximum synaptic weight)
           plastic: true              # bool, whether DA-STDP changes these weights
-          gain: 1.0                  # current units per unit weight: a spike injects gain * w one step (1 ms) later
+          gain: 4.0                  # current units per unit weight: a spike injects gain * w one step (1 ms) later
       # Dopamine-modulated STDP (Table 2).
       plasticity:
         trace_decay_per_ms: 0.99     # factor per 1 ms applied to every STDP trace

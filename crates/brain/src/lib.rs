@@ -222,13 +222,14 @@ impl Brain {
             group(&net, "motor_left", &g.motor_left)?,
             group(&net, "motor_right", &g.motor_right)?,
         ];
+        let info = |g: GroupId| net.group_info(g).expect("group ids come from this network");
         let groups = Groups {
             tar,
             obs,
             motor,
-            motor_pop: net.group_population(motor[0]),
-            sensory_pops: [tar[0], tar[1], obs[0], obs[1]].map(|g| net.group_population(g)),
-            motor_size: motor.map(|g| net.group_size(g) as f64),
+            motor_pop: info(motor[0]).population,
+            sensory_pops: [tar[0], tar[1], obs[0], obs[1]].map(|g| info(g).population),
+            motor_size: motor.map(|g| info(g).len as f64),
         };
         // Babbling draws come from their own stream, apart from the
         // network's noise, so that changing one leaves the other alone.
@@ -277,11 +278,14 @@ impl Brain {
             }
         }
         match phase {
-            Phase::Train => self.net.set_learning(Learning::On {
-                rate: self.cfg.network.learning_rate,
-            }),
+            Phase::Train => self
+                .net
+                .set_learning(Learning::On {
+                    rate: self.cfg.network.learning_rate,
+                })
+                .map_err(inp)?,
             Phase::Test => {
-                self.net.set_learning(Learning::Frozen);
+                self.net.set_learning(Learning::Frozen).map_err(inp)?;
                 self.babble = [0.0; 2];
                 self.babble_left_ms = 0;
             }
@@ -344,13 +348,28 @@ impl Brain {
             }
         }
         let counts = self.net.take_group_spike_counts();
-        let c = self.groups.motor.map(|g| counts.get(g));
+        let c = self.groups.motor.map(|g| counts.of(g).unwrap_or(0));
         self.last_counts = c;
         let d = c[1] as f64 / self.groups.motor_size[1] - c[0] as f64 / self.groups.motor_size[0];
         let s = self.cfg.decoding.smoothing;
         self.smoothed += s * (d - self.smoothed);
         self.ticks += 1;
         Ok(decode(self.smoothed, &self.cfg.decoding))
+    }
+
+    /// Mean weight of every connection group, as `(pre, post, mean)`
+    /// (the 8 curves of the paper's Figure 9 for the paper's network).
+    pub fn group_weights(&self) -> Vec<(String, String, f64)> {
+        let name = |g| {
+            self.net
+                .group_info(g)
+                .map_or_else(String::new, |i| i.name.clone())
+        };
+        self.net
+            .group_mean_weights()
+            .into_iter()
+            .map(|w| (name(w.pre), name(w.post), w.mean))
+            .collect()
     }
 
     /// Motor spike counts `[ML, MR]` of the last period.

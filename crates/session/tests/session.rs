@@ -79,7 +79,7 @@ fn same_seed_same_frames() {
                 f.pose.x.to_bits(),
                 f.readings.ultrasonic[0].range.to_bits(),
             ));
-            let turn = if (k / 50) % 2 == 0 { 0.8 } else { -0.8 };
+            let turn = if (k / 50).is_multiple_of(2) { 0.8 } else { -0.8 };
             s.apply(Command::Twist {
                 linear: 0.15,
                 angular: turn,
@@ -123,7 +123,7 @@ fn budget_truncates_the_episode_in_progress() {
 fn replayed_scenarios_are_used_in_order() {
     let (w, _) = configs();
     let set = ScenarioSet::generate(&w, 100, 2).unwrap();
-    let (mut s, started) = session(ScenarioSource::Replay(set.clone()));
+    let (s, started) = session(ScenarioSource::Replay(set.clone()));
     let Event::Started { target, .. } = started else {
         panic!("expected Started")
     };

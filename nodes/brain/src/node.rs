@@ -36,7 +36,7 @@ use snn_nav_persist::CheckpointStore;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
-use snn_nav_ros::{RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_spiking::Network;
 use tokio::sync::{mpsc, oneshot};
 use tracing::{info, warn};
@@ -66,13 +66,8 @@ pub enum BrainNodeError {
         message: String,
     },
     /// Publishing failed.
-    #[error("publishing on {topic}: {message}")]
-    Publish {
-        /// The topic.
-        topic: &'static str,
-        /// rustdds' message.
-        message: String,
-    },
+    #[error(transparent)]
+    Publish(#[from] snn_nav_ros::PublishError),
 }
 
 /// Requests from whoever runs the node in-process.
@@ -474,13 +469,7 @@ impl BrainNode {
     }
 
     fn publish_cmd(&self, a: Action) -> Result<(), BrainNodeError> {
-        self.pubs
-            .cmd
-            .publish(twist(a))
-            .map_err(|e| BrainNodeError::Publish {
-                topic: "cmd_vel",
-                message: format!("{e:?}"),
-            })
+        Ok(self.pubs.cmd.send("cmd_vel", twist(a))?)
     }
 
     /// One period on complete input, then its outputs.
@@ -500,22 +489,16 @@ impl BrainNode {
             },
             frame_id: String::new(),
         };
-        let pe = |topic: &'static str| {
-            move |e: ros2_client::WriteError<_>| BrainNodeError::Publish {
-                topic,
-                message: format!("{e:?}"),
-            }
-        };
-        self.pubs
-            .dopamine
-            .publish(Float32 {
+        self.pubs.dopamine.send(
+            "~/dopamine",
+            Float32 {
                 data: self.brain.network().dopamine() as f32,
-            })
-            .map_err(pe("~/dopamine"))?;
+            },
+        )?;
         let counts = self.brain.last_motor_counts();
-        self.pubs
-            .spikes
-            .publish(SpikeCounts {
+        self.pubs.spikes.send(
+            "~/spike_counts",
+            SpikeCounts {
                 header: header.clone(),
                 groups: self.motor_names.clone(),
                 counts: counts
@@ -524,21 +507,21 @@ impl BrainNode {
                     .collect(),
                 neurons: Vec::new(),
                 window: f64::from(self.params.encoding.period_ms) * 1e-3,
-            })
-            .map_err(pe("~/spike_counts"))?;
+            },
+        )?;
         let period_ns = (self.params.group_weights_period * 1e9) as u64;
         if self.last_weights_ns.is_none_or(|t| stamp >= t + period_ns) {
             self.last_weights_ns = Some(stamp);
-            let gw = self.brain.network_mut().group_mean_weights();
-            self.pubs
-                .weights
-                .publish(GroupWeights {
+            let gw = self.brain.group_weights();
+            self.pubs.weights.send(
+                "~/group_weights",
+                GroupWeights {
                     header,
-                    pre_groups: gw.iter().map(|g| g.pre.clone()).collect(),
-                    post_groups: gw.iter().map(|g| g.post.clone()).collect(),
-                    mean_weight: gw.iter().map(|g| g.mean).collect(),
-                })
-                .map_err(pe("~/group_weights"))?;
+                    pre_groups: gw.iter().map(|g| g.0.clone()).collect(),
+                    post_groups: gw.iter().map(|g| g.1.clone()).collect(),
+                    mean_weight: gw.iter().map(|g| g.2).collect(),
+                },
+            )?;
         }
         if let Some(store) = &self.store {
             let interval = (self.params.checkpoint.interval * 1e9) as u64;

@@ -15,7 +15,7 @@ use snn_nav_ros::assemble::FrameAssembler;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
-use snn_nav_ros::{RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use tokio::sync::mpsc;
 use tracing::info;
 
@@ -63,8 +63,8 @@ pub enum RewardNodeError {
     #[error(transparent)]
     Node(#[from] NodeError),
     /// Publishing failed.
-    #[error("publishing on reward: {0}")]
-    Publish(String),
+    #[error(transparent)]
+    Publish(#[from] snn_nav_ros::PublishError),
 }
 
 impl RewardParams {
@@ -231,9 +231,7 @@ impl RewardNode {
                 Cause::Shaping => Reward::SHAPING,
             },
         };
-        self.publisher
-            .publish(msg)
-            .map_err(|e| RewardNodeError::Publish(format!("{e:?}")))
+        Ok(self.publisher.send("reward", msg)?)
     }
 
     /// Runs until `shutdown` resolves.

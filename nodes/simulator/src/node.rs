@@ -29,7 +29,7 @@ use snn_nav_msgs::std_msgs::Float64MultiArray;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
-use snn_nav_ros::{RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
 use snn_nav_world::{LEFT, RIGHT, ScenarioSet};
 use tokio::sync::mpsc;
@@ -56,13 +56,8 @@ pub enum SimulatorError {
         message: String,
     },
     /// Publishing failed.
-    #[error("publishing on {topic}: {message}")]
-    Publish {
-        /// The topic.
-        topic: &'static str,
-        /// rustdds' message.
-        message: String,
-    },
+    #[error(transparent)]
+    Publish(#[from] snn_nav_ros::PublishError),
 }
 
 /// Requests from whoever runs the node in-process (the launcher, tests).
@@ -305,39 +300,36 @@ impl SimulatorNode {
         let w = &p.world;
         let ns = f.time_ns;
         if p.publish_clock {
-            self.pubs
-                .clock
-                .publish(convert::clock(ns))
-                .map_err(publish_err("/clock"))?;
+            self.pubs.clock.send("/clock", convert::clock(ns))?;
         }
         self.pubs
             .odom
-            .publish(convert::odometry(f, &p.frames))
-            .map_err(publish_err("odom"))?;
+            .send("odom", convert::odometry(f, &p.frames))?;
         self.pubs
             .reward
-            .publish(convert::reward(f, &p.frames.base))
-            .map_err(publish_err("reward"))?;
+            .send("reward", convert::reward(f, &p.frames.base))?;
         let us_frames = [&p.frames.ultrasonic_left, &p.frames.ultrasonic_right];
         let colour_frames = [&p.frames.colour_left, &p.frames.colour_right];
         for side in [LEFT, RIGHT] {
-            self.pubs.us[side]
-                .publish(convert::range(
+            self.pubs.us[side].send(
+                "ultrasonic",
+                convert::range(
                     ns,
                     us_frames[side],
                     &f.readings.ultrasonic[side],
                     w.ultrasonic.noise_std,
-                ))
-                .map_err(publish_err("ultrasonic"))?;
-            self.pubs.colour[side]
-                .publish(convert::colour(
+                ),
+            )?;
+            self.pubs.colour[side].send(
+                "colour",
+                convert::colour(
                     ns,
                     colour_frames[side],
                     &f.readings.colour[side],
                     w.colour.field_of_view,
                     w.colour.max_range,
-                ))
-                .map_err(publish_err("colour"))?;
+                ),
+            )?;
         }
         Ok(())
     }
@@ -360,13 +352,7 @@ impl SimulatorNode {
             );
         }
         if let Some(m) = convert::episode_event(e, ns, &self.phase, &self.params.frames.odom) {
-            self.pubs
-                .episode
-                .publish(m)
-                .map_err(|e| SimulatorError::Publish {
-                    topic: "episode",
-                    message: format!("{e:?}"),
-                })?;
+            self.pubs.episode.send("episode", m)?;
         }
         Ok(())
     }
@@ -541,14 +527,5 @@ fn decode_command<T>(
             Err(error) => Incoming::Bad { topic, error },
         },
         Err(message) => Incoming::ReadError { topic, message },
-    }
-}
-
-fn publish_err<M: std::fmt::Debug>(
-    topic: &'static str,
-) -> impl Fn(ros2_client::WriteError<M>) -> SimulatorError {
-    move |e| SimulatorError::Publish {
-        topic,
-        message: format!("{e:?}"),
     }
 }

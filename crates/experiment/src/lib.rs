@@ -1,0 +1,489 @@
+//! The paper's experiment protocol, in-process (no DDS): a training phase
+//! and a testing phase over a [`Session`], with any [`Controller`] (the
+//! spiking brain, or a baseline), recording what the results table and the
+//! figures need.
+//!
+//! The simulator node runs the same [`Session`] and the brain node the same
+//! [`Brain`], and both paths convert readings and commands through the same
+//! precision (f32 sensors, f64 twists), so the same seeds give the same
+//! outcomes in-process and over DDS in lockstep (a test proves it).
+//!
+//! Protocol (paper 3.2-3.3): every episode draws a random start, target and
+//! obstacles; it ends on reaching, collision or timeout. Training runs for
+//! a budget of simulated seconds (the paper: 1000 s), cutting the episode
+//! in progress when it runs out; testing runs a fixed number of episodes
+//! (the paper: 100) on scenarios never seen in training (another seed),
+//! with the controller frozen.
+
+pub mod baselines;
+pub mod stats;
+
+use serde::{Deserialize, Serialize};
+use snn_nav_brain::{Action, Brain, BrainConfig, BrainError, ColourSample, Phase, SensorInput};
+use snn_nav_reward::RewardConfig;
+use snn_nav_session::{
+    Command, Event, Frame, ScenarioSource, Session, SessionConfig, SessionError,
+};
+use snn_nav_world::{Outcome, WorldConfig};
+
+/// Why an experiment could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// The session refused its config or a scenario.
+    #[error(transparent)]
+    Session(#[from] SessionError),
+    /// The brain refused its config or an input.
+    #[error(transparent)]
+    Brain(#[from] BrainError),
+    /// A controller failed.
+    #[error("{controller}: {message}")]
+    Controller {
+        /// Its name.
+        controller: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// The protocol is invalid.
+    #[error("protocol.{field}: {message}")]
+    Protocol {
+        /// The field.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// The training phase.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainProtocol {
+    /// Simulated seconds of training (the paper: 1000).
+    pub sim_seconds: f64,
+    /// Seed of the training scenarios.
+    pub scenario_seed: u64,
+}
+
+/// The testing phase.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TestProtocol {
+    /// Episodes (the paper: 100).
+    pub episodes: u32,
+    /// Seed of the testing scenarios (unlike training's, so they are never
+    /// seen in training).
+    pub scenario_seed: u64,
+}
+
+/// What is recorded for figures.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecordProtocol {
+    /// A pose every this many control periods (0: no trajectories).
+    pub trajectory_every: u32,
+    /// Group mean weights every this many simulated seconds.
+    pub weights_every: f64,
+    /// Spike raster for this many simulated seconds at the start of each
+    /// phase (0: none).
+    pub raster_seconds: f64,
+}
+
+/// The whole protocol (`config/experiment.yaml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Protocol {
+    /// Training.
+    pub train: TrainProtocol,
+    /// Testing.
+    pub test: TestProtocol,
+    /// Recording.
+    pub record: RecordProtocol,
+}
+
+impl Protocol {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), ExperimentError> {
+        let bad = |field, message: String| ExperimentError::Protocol { field, message };
+        if !(self.train.sim_seconds.is_finite() && self.train.sim_seconds >= 0.0) {
+            return Err(bad(
+                "train.sim_seconds",
+                format!("must be finite and >= 0, got {}", self.train.sim_seconds),
+            ));
+        }
+        if self.train.scenario_seed == self.test.scenario_seed {
+            return Err(bad(
+                "test.scenario_seed",
+                "must differ from train.scenario_seed: testing is on unseen scenarios".into(),
+            ));
+        }
+        if !(self.record.weights_every.is_finite() && self.record.weights_every > 0.0) {
+            return Err(bad(
+                "record.weights_every",
+                format!("must be finite and > 0, got {}", self.record.weights_every),
+            ));
+        }
+        if !(self.record.raster_seconds.is_finite() && self.record.raster_seconds >= 0.0) {
+            return Err(bad(
+                "record.raster_seconds",
+                format!(
+                    "must be finite and >= 0, got {}",
+                    self.record.raster_seconds
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Anything that drives the robot from its sensors: the spiking brain or a
+/// baseline.
+pub trait Controller {
+    /// A short name for tables.
+    fn name(&self) -> String;
+    /// Switches between training (learning) and testing (frozen).
+    fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError>;
+    /// One control period: the readings and the reward judged for the
+    /// period that just ended, to a command.
+    fn act(&mut self, input: &SensorInput, reward: f32) -> Result<Action, ExperimentError>;
+    /// Group mean weights `(pre, post, mean)`, for controllers that have
+    /// them.
+    fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
+        None
+    }
+}
+
+/// The spiking brain as a [`Controller`].
+pub struct BrainController {
+    brain: Brain,
+    name: String,
+}
+
+impl BrainController {
+    /// A fresh brain from `cfg` and `seed`.
+    pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, ExperimentError> {
+        Ok(Self {
+            brain: Brain::new(cfg, seed)?,
+            name: "snn".into(),
+        })
+    }
+
+    /// Wraps an existing brain under `name`.
+    pub fn from_brain(brain: Brain, name: &str) -> Self {
+        Self {
+            brain,
+            name: name.into(),
+        }
+    }
+
+    /// The brain.
+    pub fn brain(&self) -> &Brain {
+        &self.brain
+    }
+
+    /// The brain, mutably.
+    pub fn brain_mut(&mut self) -> &mut Brain {
+        &mut self.brain
+    }
+}
+
+impl Controller for BrainController {
+    fn name(&self) -> String {
+        self.name.clone()
+    }
+
+    fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError> {
+        Ok(self.brain.set_phase(phase)?)
+    }
+
+    fn act(&mut self, input: &SensorInput, reward: f32) -> Result<Action, ExperimentError> {
+        Ok(self.brain.tick(input, reward)?)
+    }
+
+    fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
+        Some(self.brain.group_weights())
+    }
+}
+
+/// A frame's readings as the brain receives them: the same f32 values the
+/// ROS messages carry.
+pub fn frame_input(f: &Frame) -> SensorInput {
+    let r = &f.readings;
+    SensorInput {
+        range: r.ultrasonic.map(|u| u.range),
+        colour: r.colour.map(|c| ColourSample {
+            r: c.colour.r,
+            g: c.colour.g,
+            b: c.colour.b,
+            a: c.colour.a,
+            intensity: c.intensity,
+        }),
+    }
+}
+
+/// The reward as the brain receives it (`snn_nav_msgs/Reward.reward` is a
+/// float32).
+pub fn frame_reward(f: &Frame) -> f32 {
+    f.reward.value as f32
+}
+
+/// An action as the simulator receives it (`geometry_msgs/Twist`, f64).
+pub fn action_command(a: Action) -> Command {
+    Command::Twist {
+        linear: a.linear,
+        angular: a.angular,
+    }
+}
+
+/// One episode's record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// Index within its phase.
+    pub episode: u32,
+    /// The scenario's seed (scenarios are regenerated from it for figures).
+    pub scenario_seed: Option<u64>,
+    /// How it ended; `None` when cut by the time budget.
+    pub outcome: Option<Outcome>,
+    /// Episode time (s).
+    pub duration: f64,
+    /// Distance travelled (m).
+    pub path_length: f64,
+    /// Start to target (m).
+    pub straight_line_distance: f64,
+    /// Poses `[x, y, theta]` every `record.trajectory_every` periods.
+    pub trajectory: Vec<[f32; 3]>,
+}
+
+/// Rates and means over a phase's completed episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Rates {
+    /// Completed episodes (truncated ones excluded).
+    pub episodes: u32,
+    /// Fraction that reached the target.
+    pub reached: f64,
+    /// Fraction that collided.
+    pub collided: f64,
+    /// Fraction that timed out.
+    pub timed_out: f64,
+    /// Mean time to target over reached episodes (s; NaN if none).
+    pub mean_time_to_target: f64,
+    /// Mean path length over straight-line distance, reached episodes (NaN
+    /// if none).
+    pub path_ratio: f64,
+}
+
+impl Rates {
+    /// The rates of `episodes`.
+    pub fn of(episodes: &[EpisodeRecord]) -> Self {
+        let done: Vec<&EpisodeRecord> = episodes.iter().filter(|e| e.outcome.is_some()).collect();
+        let n = done.len() as f64;
+        let count = |o: Outcome| done.iter().filter(|e| e.outcome == Some(o)).count() as f64;
+        let reached: Vec<&&EpisodeRecord> = done
+            .iter()
+            .filter(|e| e.outcome == Some(Outcome::Reached))
+            .collect();
+        let mean = |f: &dyn Fn(&EpisodeRecord) -> f64| {
+            if reached.is_empty() {
+                f64::NAN
+            } else {
+                reached.iter().map(|e| f(e)).sum::<f64>() / reached.len() as f64
+            }
+        };
+        let frac = |x: f64| if n > 0.0 { x / n } else { f64::NAN };
+        Self {
+            episodes: done.len() as u32,
+            reached: frac(count(Outcome::Reached)),
+            collided: frac(count(Outcome::Collided)),
+            timed_out: frac(count(Outcome::TimedOut)),
+            mean_time_to_target: mean(&|e| e.duration),
+            path_ratio: mean(&|e| e.path_length / e.straight_line_distance),
+        }
+    }
+}
+
+/// Group mean weights at one time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WeightSample {
+    /// Simulated time since the phase began (s).
+    pub t: f64,
+    /// `(pre, post, mean)` per connection group.
+    pub groups: Vec<(String, String, f64)>,
+}
+
+/// One phase's results.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct PhaseResult {
+    /// Episodes in order (the last one may be truncated).
+    pub episodes: Vec<EpisodeRecord>,
+    /// Simulated seconds the phase ran.
+    pub sim_seconds: f64,
+    /// Group mean weights over time (controllers that have them).
+    pub weights: Vec<WeightSample>,
+}
+
+impl PhaseResult {
+    /// Rates over the completed episodes.
+    pub fn rates(&self) -> Rates {
+        Rates::of(&self.episodes)
+    }
+}
+
+/// Runs one phase: a new episode sequence from `source` (with an optional
+/// budget of simulated seconds), the controller in `phase`, until the
+/// sequence finishes.
+pub fn run_phase(
+    session: &mut Session,
+    controller: &mut dyn Controller,
+    phase: Phase,
+    source: ScenarioSource,
+    budget_s: Option<f64>,
+    record: &RecordProtocol,
+) -> Result<PhaseResult, ExperimentError> {
+    controller.set_phase(phase)?;
+    let started = session.begin_with_budget(source, budget_s)?;
+    let t0 = session.time_ns();
+    let mut result = PhaseResult::default();
+    let mut current = open_record(&started);
+    let mut periods = 0u64;
+    let weights_every_ns = (record.weights_every * 1e9).round() as u64;
+    let mut next_weights = t0;
+    while let Some(frame) = session.frame() {
+        if frame.time_ns >= next_weights {
+            if let Some(groups) = controller.group_weights() {
+                result.weights.push(WeightSample {
+                    t: (frame.time_ns - t0) as f64 * 1e-9,
+                    groups,
+                });
+            }
+            next_weights += weights_every_ns;
+        }
+        if record.trajectory_every > 0
+            && periods.is_multiple_of(u64::from(record.trajectory_every))
+            && let Some(rec) = current.as_mut()
+        {
+            rec.trajectory.push([
+                frame.pose.x as f32,
+                frame.pose.y as f32,
+                frame.pose.theta as f32,
+            ]);
+        }
+        periods += 1;
+        let action = controller.act(&frame_input(&frame), frame_reward(&frame))?;
+        let report = session.apply(action_command(action))?;
+        for e in report.events {
+            match e {
+                Event::Ended { outcome, stats, .. } => {
+                    if let Some(mut rec) = current.take() {
+                        rec.outcome = Some(outcome);
+                        rec.duration = stats.elapsed;
+                        rec.path_length = stats.path_length;
+                        rec.straight_line_distance = stats.straight_line_distance;
+                        result.episodes.push(rec);
+                    }
+                }
+                Event::Started { .. } => current = open_record(&e),
+                Event::Truncated { .. } => {
+                    if let Some(mut rec) = current.take() {
+                        let s = session.world().stats();
+                        rec.duration = s.elapsed;
+                        rec.path_length = s.path_length;
+                        rec.straight_line_distance = s.straight_line_distance;
+                        result.episodes.push(rec);
+                    }
+                }
+                Event::Finished => {}
+            }
+        }
+    }
+    result.sim_seconds = (session.time_ns() - t0) as f64 * 1e-9;
+    Ok(result)
+}
+
+fn open_record(e: &Event) -> Option<EpisodeRecord> {
+    match e {
+        Event::Started {
+            episode,
+            scenario_seed,
+            ..
+        } => Some(EpisodeRecord {
+            episode: *episode,
+            scenario_seed: *scenario_seed,
+            outcome: None,
+            duration: 0.0,
+            path_length: 0.0,
+            straight_line_distance: 0.0,
+            trajectory: Vec::new(),
+        }),
+        _ => None,
+    }
+}
+
+/// Everything the experiment needs besides the controller.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    /// The world.
+    pub world: WorldConfig,
+    /// The ground-truth reward rule.
+    pub reward: RewardConfig,
+    /// Control period and noise seed.
+    pub session: SessionConfig,
+    /// The protocol.
+    pub protocol: Protocol,
+}
+
+/// Both phases' results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExperimentResult {
+    /// The controller's name.
+    pub controller: String,
+    /// Training (empty for controllers that do not learn).
+    pub train: PhaseResult,
+    /// Testing.
+    pub test: PhaseResult,
+}
+
+/// Trains (if `learns`) and tests `controller` per the protocol.
+pub fn run_experiment(
+    setup: &Setup,
+    controller: &mut dyn Controller,
+    learns: bool,
+) -> Result<ExperimentResult, ExperimentError> {
+    setup.protocol.validate()?;
+    let p = &setup.protocol;
+    let first = ScenarioSource::Generated {
+        seed: p.train.scenario_seed,
+        episodes: None,
+    };
+    let (mut session, _) = Session::new(
+        setup.world.clone(),
+        setup.reward.clone(),
+        &setup.session,
+        first.clone(),
+    )?;
+    let train = if learns {
+        run_phase(
+            &mut session,
+            controller,
+            Phase::Train,
+            first,
+            Some(p.train.sim_seconds),
+            &p.record,
+        )?
+    } else {
+        PhaseResult::default()
+    };
+    let test = run_phase(
+        &mut session,
+        controller,
+        Phase::Test,
+        ScenarioSource::Generated {
+            seed: p.test.scenario_seed,
+            episodes: Some(p.test.episodes),
+        },
+        None,
+        &p.record,
+    )?;
+    Ok(ExperimentResult {
+        controller: controller.name(),
+        train,
+        test,
+    })
+}
