@@ -46,6 +46,27 @@ pub(crate) struct Rule {
     pub w_max: f64,
     pub gain: f64,
     pub plastic: bool,
+    /// Trace decay per step (the lazy engine factorises the traces).
+    pub trace_decay: f64,
+    /// Whether a spike adds 1 to its trace (`add`) instead of setting it to 1.
+    pub trace_add: bool,
+}
+
+impl Rule {
+    /// The rule of projection `pc` in network `cfg`.
+    pub(crate) fn of(cfg: &crate::NetworkConfig, pc: &crate::ProjectionConfig) -> Rule {
+        Rule {
+            a_plus: cfg.plasticity.a_plus,
+            a_minus: cfg.plasticity.a_minus,
+            decay: cfg.plasticity.eligibility_decay,
+            w_min: pc.w_min,
+            w_max: pc.w_max,
+            gain: pc.gain,
+            plastic: pc.plastic,
+            trace_decay: cfg.plasticity.trace_decay_per_ms,
+            trace_add: cfg.plasticity.trace_on_spike == crate::TraceMode::Add,
+        }
+    }
 }
 
 /// One projection's synapses.
@@ -57,9 +78,12 @@ pub(crate) trait SynapseEngine {
     /// spike i (ascending) `syn_j += gain × w_ij` with the weights as they
     /// stand (before this step's weight update). `x_pre`/`x_post` are the
     /// traces before this step's spikes; `x_post` and `syn` are padded to
-    /// a multiple of 4 with zeros.
+    /// a multiple of 8 with zeros. `t` is the step's index (the engine is
+    /// called once per step, with consecutive `t`).
+    #[allow(clippy::too_many_arguments)]
     fn pair_and_transmit(
         &mut self,
+        t: u64,
         pre: &[u32],
         post: &[u32],
         x_pre: &[f64],
@@ -68,8 +92,11 @@ pub(crate) trait SynapseEngine {
     );
     /// The weight update of a step with `t % period == 0`:
     /// `w ← clip(w + inc × e)` unless `inc` is `None` (frozen), then
-    /// `e ← e × decay` in both cases.
-    fn update(&mut self, inc: Option<f64>);
+    /// `e ← e × decay` in both cases; `t` is the step's index.
+    fn update(&mut self, t: u64, inc: Option<f64>);
+    /// Learning was just frozen before step `t`: from now on every update
+    /// has a zero increment, and weights must stay bit-identical.
+    fn freeze(&mut self, _t: u64) {}
     /// Current weights, row-major pre × post (0 where no synapse).
     fn weights(&self) -> Vec<f64>;
     /// Current eligibilities, row-major pre × post.
@@ -174,6 +201,7 @@ pub(crate) fn check_weights(
 impl SynapseEngine for DenseEngine {
     fn pair_and_transmit(
         &mut self,
+        _t: u64,
         pre: &[u32],
         post: &[u32],
         x_pre: &[f64],
@@ -210,7 +238,7 @@ impl SynapseEngine for DenseEngine {
         }
     }
 
-    fn update(&mut self, inc: Option<f64>) {
+    fn update(&mut self, _t: u64, inc: Option<f64>) {
         let r = self.rule;
         if !r.plastic {
             return;
@@ -304,13 +332,13 @@ mod tests {
             touches += pre.len() * n_post + post.len() * n_pre;
             sa.fill(0.0);
             sb.fill(0.0);
-            dense.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sa);
-            lazy.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sb);
+            dense.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sa);
+            lazy.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sb);
             sc.fill(0.0);
-            portable.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sc);
+            portable.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sc);
             assert!(sb.iter().zip(&sc).all(|(a, b)| a.to_bits() == b.to_bits()));
             sd.fill(0.0);
-            avx2.pair_and_transmit(&pre, &post, &x_pre, &x_post, &mut sd);
+            avx2.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sd);
             assert!(sb.iter().zip(&sd).all(|(a, b)| a.to_bits() == b.to_bits()));
             for j in 0..n_post {
                 assert!(
@@ -326,10 +354,10 @@ mod tests {
             }
             if t.is_multiple_of(5) {
                 let inc = learning(t).map(|rate| rate * da);
-                dense.update(inc);
-                lazy.update(inc);
-                portable.update(inc);
-                avx2.update(inc);
+                dense.update(t, inc);
+                lazy.update(t, inc);
+                portable.update(t, inc);
+                avx2.update(t, inc);
             }
             for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
                 *x = flush(*x * 0.99);
@@ -374,6 +402,8 @@ mod tests {
             w_max,
             gain: 1.0,
             plastic: true,
+            trace_decay: 0.99,
+            trace_add: false,
         }
     }
 
@@ -457,5 +487,176 @@ mod tests {
             },
             &|_| Some(2.0),
         );
+    }
+
+    /// One randomised protocol: sizes, rule, bounds, connectivity, spike
+    /// rates (bursty, so that columns often spike several times between
+    /// two spikes of a row), rewards and punishments, frozen spells. Both
+    /// engines see the same spikes; returns the largest weight difference.
+    fn pick(rng: &mut Lcg, n: usize) -> usize {
+        (rng.next() * n as f64) as usize
+    }
+
+    fn differential(seed: u64) -> f64 {
+        let mut rng = Lcg(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+        let n_pre = 1 + pick(&mut rng, 12);
+        let n_post = 1 + pick(&mut rng, 21);
+        let (w_min, w_max) = [(0.0, 4.0), (0.9, 1.1), (0.0, 0.05), (0.5, 0.5)][pick(&mut rng, 4)];
+        let w_init = [w_min, w_max, 0.5 * (w_min + w_max)][pick(&mut rng, 3)];
+        let rule = Rule {
+            a_plus: [1.0, 0.6, -0.7, 0.0][pick(&mut rng, 4)],
+            a_minus: [-1.1, -0.4, 0.9][pick(&mut rng, 3)],
+            decay: [0.95, 0.8, 1.0, 0.99][pick(&mut rng, 4)],
+            w_min,
+            w_max,
+            gain: [1.0, 0.3][pick(&mut rng, 2)],
+            plastic: true,
+            trace_decay: [0.99, 0.9, 1.0][pick(&mut rng, 3)],
+            trace_add: pick(&mut rng, 3) == 0,
+        };
+        let period = [5u64, 1, 3][pick(&mut rng, 3)];
+        let exists: Option<Vec<bool>> = if pick(&mut rng, 3) == 0 {
+            Some(
+                (0..n_pre * n_post)
+                    .map(|_| pick(&mut rng, 3) != 0)
+                    .collect(),
+            )
+        } else {
+            None
+        };
+        let ms = 2500u64;
+        let pre_rate: Vec<f64> = (0..n_pre)
+            .map(|_| [0.01, 0.05, 0.3][pick(&mut rng, 3)])
+            .collect();
+        let post_rate: Vec<f64> = (0..n_post)
+            .map(|_| [0.02, 0.2, 0.5][pick(&mut rng, 3)])
+            .collect();
+        let mut dense = DenseEngine::new(n_pre, n_post, rule, w_init, exists.clone());
+        let mut lazy = LazyEngine::new(n_pre, n_post, rule, w_init, exists.as_deref());
+        let mut portable = lazy.clone();
+        portable.force_portable();
+        let mut avx2 = lazy.clone();
+        avx2.force_avx2_at_most();
+        let np = padded(n_post);
+        let (mut sa, mut sb, mut sc, mut sd) =
+            (vec![0.0; np], vec![0.0; np], vec![0.0; np], vec![0.0; np]);
+        let mut x_pre = vec![0.0; n_pre];
+        let mut x_post = vec![0.0; np];
+        let mut da: f64 = 0.0;
+        let mut frozen = false;
+        let mut worst: f64 = 0.0;
+        // 1e-10, relative to the eligibilities' size where they grow large
+        // (no decay and additive traces make them grow without bound).
+        let mut tol: f64 = 1e-10;
+        for t in 0..ms {
+            // Bursts: rates switch on and off every few hundred ms.
+            let on = !(t / 300 + seed).is_multiple_of(3);
+            match pick(&mut rng, 97) {
+                0 => da = (da + 1.0).min(1.0),
+                1 => da = (da - 1.0).max(-1.0),
+                2 => da = (da + 0.3).min(1.0),
+                3 => frozen = !frozen,
+                _ => {}
+            }
+            let pre: Vec<u32> = (0..n_pre)
+                .filter(|&i| rng.next() < if on { pre_rate[i] } else { 0.002 })
+                .map(|i| i as u32)
+                .collect();
+            let post: Vec<u32> = (0..n_post)
+                .filter(|&j| rng.next() < if on { post_rate[j] } else { 0.01 })
+                .map(|j| j as u32)
+                .collect();
+            for s in [&mut sa, &mut sb, &mut sc, &mut sd] {
+                s.fill(0.0);
+            }
+            dense.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sa);
+            lazy.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sb);
+            portable.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sc);
+            avx2.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sd);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+            assert!(
+                bits(&sb) == bits(&sc) && bits(&sb) == bits(&sd),
+                "seed {seed} t {t}: paths"
+            );
+            for j in 0..n_post {
+                assert!(
+                    (sa[j] - sb[j]).abs() <= tol,
+                    "seed {seed} t {t}: current {j}: {} vs {} ({rule:?}, period {period}, {n_pre}x{n_post}, w {w_init})",
+                    sa[j],
+                    sb[j]
+                );
+            }
+            for &i in &pre {
+                let x = &mut x_pre[i as usize];
+                *x = if rule.trace_add { *x + 1.0 } else { 1.0 };
+            }
+            for &j in &post {
+                let x = &mut x_post[j as usize];
+                *x = if rule.trace_add { *x + 1.0 } else { 1.0 };
+            }
+            if t % period == 0 {
+                let inc = if frozen { None } else { Some(2.0 * da) };
+                dense.update(t, inc);
+                lazy.update(t, inc);
+                portable.update(t, inc);
+                avx2.update(t, inc);
+            }
+            for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
+                *x = flush(*x * rule.trace_decay);
+            }
+            da = flush(da * 0.995);
+            if t % 97 == 0 || t == ms - 1 {
+                let (wa, wb) = (dense.weights(), lazy.weights());
+                let (ea, eb) = (dense.eligibility(), lazy.eligibility());
+                let big = ea.iter().fold(0.0f64, |m, e| m.max(e.abs()));
+                tol = tol.max(1e-11 * big);
+                assert!(
+                    bits(&wb) == bits(&portable.weights()),
+                    "seed {seed} t {t}: paths"
+                );
+                assert!(
+                    bits(&wb) == bits(&avx2.weights()),
+                    "seed {seed} t {t}: paths"
+                );
+                assert!(
+                    bits(&eb) == bits(&portable.eligibility()),
+                    "seed {seed} t {t}: paths"
+                );
+                for k in 0..wa.len() {
+                    let d = (wa[k] - wb[k]).abs();
+                    worst = worst.max(d);
+                    assert!(
+                        d <= tol,
+                        "seed {seed} t {t}: w[{k}] {} vs {} ({rule:?}, period {period})",
+                        wa[k],
+                        wb[k]
+                    );
+                    assert!(
+                        (ea[k] - eb[k]).abs() <= 1e-10 * (1.0 + ea[k].abs()),
+                        "seed {seed} t {t}: e[{k}] {} vs {}",
+                        ea[k],
+                        eb[k]
+                    );
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn randomised_protocols_agree_with_the_dense_engine() {
+        crate::lazy::PATHS.with(|p| p.set([0; 3]));
+        let mut worst: f64 = 0.0;
+        let from = std::env::var("FROM").map_or(0, |s| s.parse().unwrap());
+        for seed in from..std::env::var("SEEDS").map_or(48, |s| s.parse().unwrap()) {
+            worst = worst.max(differential(seed));
+        }
+        let [second, slow, restarts] = crate::lazy::PATHS.with(|p| p.get());
+        eprintln!(
+            "largest weight difference {worst:e}; lines through the second stage {second}, \
+             the per-update path {slow}; window restarts {restarts}"
+        );
+        // The rare paths must have been exercised, by all three engines.
+        assert!(second > 100 && slow > 10 && restarts > 100);
     }
 }

@@ -72,15 +72,20 @@
 //! [`Engine::Dense`] is the reference: every synapse at every update, the
 //! canonical arithmetic exactly (a test checks it bit for bit against a
 //! direct transcription of the reference's update order).
-//! [`Engine::Lazy`] (the default) brings a synapse up to date only when a
-//! spike touches it ([`lazy`] documents the scheme): weights and
-//! eligibilities equal the dense engine's to ~1e-13 absolute (tests feed
-//! both the same spikes for 20-30 s), and both pass the reference tests to
+//! [`Engine::Lazy`] (the default) brings a synapse up to date only when its
+//! presynaptic neuron fires; a postsynaptic spike costs O(1) (its LTP is
+//! kept in per-column sums and folded in at the row's next touch, with
+//! clipping kept exact: [`lazy`] documents the scheme). Weights and
+//! eligibilities equal the dense engine's to ~1e-12 absolute (tests feed
+//! both the same spikes for 20-30 s, and randomised protocols with weights
+//! pinned at their bounds, tight bounds, sign flips of dopamine and
+//! frozen spells to within 1e-10), and both pass the reference tests to
 //! 1e-12. Whole networks give identical spike trains as long as the
 //! dynamics do not amplify 1e-14 differences; the benchmark protocol does
 //! (a one-ulp change of one drive current changes its spike train within
 //! 2 s), so there the engines agree spike for spike for the first seconds
-//! and statistically afterwards (`tests/engines.rs`).
+//! and statistically afterwards (`tests/engines.rs`). Frozen weights stay
+//! bit-identical in both engines.
 //!
 //! # Noise
 //! [`rng`] documents the generator: 8 interleaved xoshiro256++ lanes and a
@@ -93,13 +98,16 @@
 //! learning on) in the benchmark protocol of [`probe::benchmark_network`]
 //! and its 10× and 100× scalings, with both engines; the `speed` example is
 //! a quicker check. Single thread, no allocation in [`Network::step`],
-//! memory 16 bytes per synapse plus ~100 bytes per neuron. The hot loops
-//! (population update, noise, row and column touches, full
-//! synchronisations) have AVX-512, AVX2 and portable forms chosen at run
-//! time, bit-identical to each other (no FMA anywhere, so every IEEE
-//! operation rounds the same way; `target-cpu=native` is never needed).
+//! memory 16 (dense) or 32 (lazy) bytes per synapse plus ~1 kB per
+//! postsynaptic and ~100 bytes per other neuron. The hot loops
+//! (population update, noise, row touches, full synchronisations) have
+//! AVX-512, AVX2 and portable forms chosen at run time, bit-identical to
+//! each other (`target-cpu=native` is never needed): the neuron update
+//! never fuses a multiply and an add (the canonical arithmetic), the lazy
+//! engine's kernels fuse them in every form (`f64::mul_add` in the
+//! portable one). Vector data live in 64-byte aligned buffers.
 //!
-//! # State format (version 1)
+//! # State format (version 2)
 //! [`Network::encode`] returns a [`snn_nav_persist::seal`] envelope of kind
 //! [`STATE_KIND`] and version [`STATE_VERSION`] around this payload
 //! (little endian; f64 as their IEEE bits, so the round trip is bit-exact):
@@ -116,8 +124,10 @@
 //! | per population (name order) | v, u, drive, pending synaptic input, noise mean, noise std, trace (before the end-of-step decay, which the engine applies at the start of the next step): f64 × n each; forced-spike flags u8 × n; noise generator 4 × 8 u64 |
 //! | per projection (name order) | u8 mask flag (+ u8 × pre·post when not all-to-all); engine state |
 //! | dense engine state | w, e: f64 × pre·post each, row-major |
-//! | lazy engine state | u64 window base, u32 window position k, u8 segment sign, f64 × (k+1) prefix sums, u32 × pre row marks, u32 × padded(post) column marks, f64 × pre·padded(post)·2: lines `[w×8, e×8]` of (pre i, posts 8b..8b+8) in the order (b, i); padded(n) = n rounded up to a multiple of 8 |
+//! | lazy engine state | u64 window base (a step), u32 window position k, u8 window sign, u8 restart flag, f64 × (k+1) prefix sums G, f64 × (k+1)·padded(post) column levels per update, u32 row marks × pre, f64 row trace factors × pre, f64 column sums CA and CB × padded(post) each, u32 spike-period records × 4·padded(post) and f64 their jumps × 4·padded(post), f64 × pre·padded(post)·4: lines `[w×8, E×8, σA×8, σB×8]` of (pre i, posts 8b..8b+8) in the order (i, b); padded(n) = n rounded up to a multiple of 8 |
 //!
+//! Version 1 (the earlier lazy engine, whose synapses were synchronised
+//! per column too) is refused with a [`StateError`] that names the version.
 //! The raster is not part of the state. Decoding checks the envelope (kind,
 //! version, length, CRC-32), every length, and every value's range, and
 //! returns [`StateError`] (never panics). Files are written by the caller
@@ -134,6 +144,7 @@ pub mod neuron;
 mod observe;
 pub mod probe;
 pub mod rng;
+mod simd;
 mod state;
 
 pub use config::{

@@ -23,7 +23,7 @@ pub const MAX_CURRENT: f64 = 1.0e4;
 /// Envelope kind of an encoded network state.
 pub const STATE_KIND: &str = "snn-nav/network-state";
 /// Version of the state payload format this build reads and writes.
-pub const STATE_VERSION: u32 = 1;
+pub const STATE_VERSION: u32 = 2;
 
 /// Gaussian noise current: each step each neuron gets `mean + std × z`,
 /// `z ~ N(0, 1)` drawn fresh every 1 ms step.
@@ -270,15 +270,7 @@ impl Network {
                 }
                 None => None,
             };
-            let rule = Rule {
-                a_plus: cfg.plasticity.a_plus,
-                a_minus: cfg.plasticity.a_minus,
-                decay: cfg.plasticity.eligibility_decay,
-                w_min: pc.w_min,
-                w_max: pc.w_max,
-                gain: pc.gain,
-                plastic: pc.plastic,
-            };
+            let rule = Rule::of(cfg, pc);
             // `+ 0.0` turns a configured -0.0 into +0.0.
             let w_init = pc.w_init + 0.0;
             let engine = match engine {
@@ -518,6 +510,11 @@ impl Network {
     /// Switches between learning and frozen weights.
     pub fn set_learning(&mut self, mode: Learning) -> Result<(), InputError> {
         check_rate(mode)?;
+        if mode == Learning::Frozen && self.learning != Learning::Frozen {
+            for pr in &mut self.projs {
+                pr.engine.get_mut().freeze(self.t);
+            }
+        }
         self.learning = mode;
         Ok(())
     }
@@ -606,6 +603,7 @@ impl Network {
         // 4-5. pairing (traces before this step's spikes), transmission.
         for pr in projs.iter_mut() {
             pr.engine.get_mut().pair_and_transmit(
+                t,
                 &fired[pr.pre],
                 &fired[pr.post],
                 &traces[pr.pre],
@@ -629,7 +627,7 @@ impl Network {
                 Learning::Frozen => None,
             };
             for pr in projs.iter_mut() {
-                pr.engine.get_mut().update(inc);
+                pr.engine.get_mut().update(t, inc);
             }
         }
         // 8. decays (the traces' decay is done at the start of the next
@@ -999,15 +997,7 @@ impl Network {
                     net.projs[q].name
                 )));
             }
-            let rule = Rule {
-                a_plus: cfg.plasticity.a_plus,
-                a_minus: cfg.plasticity.a_minus,
-                decay: cfg.plasticity.eligibility_decay,
-                w_min: pc.w_min,
-                w_max: pc.w_max,
-                gain: pc.gain,
-                plastic: pc.plastic,
-            };
+            let rule = Rule::of(&cfg, pc);
             net.projs[q].engine = match engine {
                 Engine::Dense => EngineImpl::Dense(DenseEngine::decode(
                     &mut r,
@@ -1018,6 +1008,7 @@ impl Network {
                 )?),
                 Engine::Lazy => EngineImpl::Lazy(LazyEngine::decode(
                     &mut r,
+                    t,
                     n_pre,
                     n_post,
                     rule,

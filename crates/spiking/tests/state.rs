@@ -98,10 +98,19 @@ fn other_version_kind_or_shape_is_a_clear_error() {
     let net = Network::new(&NetworkConfig::paper(), 1).unwrap();
     let bytes = net.encode();
     let payload = open(&bytes, STATE_KIND, STATE_VERSION).unwrap();
-    let v2 = seal(STATE_KIND, STATE_VERSION + 1, payload);
-    let err = Network::decode(&v2).unwrap_err();
+    let newer = seal(STATE_KIND, STATE_VERSION + 1, payload);
+    let err = Network::decode(&newer).unwrap_err();
     assert!(
-        err.to_string().contains("version 2 is not supported"),
+        err.to_string()
+            .contains(&format!("version {} is not supported", STATE_VERSION + 1)),
+        "{err}"
+    );
+    // Version 1 (the lazy engine's earlier layout) is refused by name.
+    assert_eq!(STATE_VERSION, 2);
+    let v1 = seal(STATE_KIND, 1, payload);
+    let err = Network::decode(&v1).unwrap_err();
+    assert!(
+        err.to_string().contains("version 1 is not supported"),
         "{err}"
     );
     let other = seal("snn-nav/results", STATE_VERSION, payload);
