@@ -12,6 +12,7 @@ use crate::observe::{
     Raster, RasterSpike,
 };
 use crate::rng::{BLOCK, LANES, NormalStream, splitmix64};
+use crate::simd::AVec;
 use crate::state::{Reader, Writer};
 use crate::{ConfigError, InputError, StateError};
 
@@ -62,14 +63,14 @@ struct Pop {
     name: String,
     params: IzhikevichParams,
     n: usize,
-    v: Vec<f64>,
-    u: Vec<f64>,
-    drive: Vec<f64>,
-    noise_mean: Vec<f64>,
-    noise_std: Vec<f64>,
+    v: AVec,
+    u: AVec,
+    drive: AVec,
+    noise_mean: AVec,
+    noise_std: AVec,
     noisy: bool,
     rng: NormalStream,
-    z: Vec<f64>,
+    z: AVec,
     fired_mask: Vec<u8>,
     forced: Vec<u32>,
     forced_flag: Vec<bool>,
@@ -115,8 +116,8 @@ pub struct Network {
     engine: Engine,
     seed: u64,
     pops: Vec<Pop>,
-    traces: Vec<Vec<f64>>,
-    syn: Vec<Vec<f64>>,
+    traces: Vec<AVec>,
+    syn: Vec<AVec>,
     fired: Vec<Vec<u32>>,
     groups: Vec<GroupInfo>,
     projs: Vec<Proj>,
@@ -233,14 +234,14 @@ impl Network {
                 name: name.clone(),
                 params: iz,
                 n,
-                v: vec![pc.v_init; n],
-                u: vec![iz.b * pc.v_init; n],
-                drive: vec![0.0; n],
-                noise_mean: vec![0.0; n],
-                noise_std: vec![0.0; n],
+                v: AVec::filled(n, pc.v_init),
+                u: AVec::filled(n, iz.b * pc.v_init),
+                drive: AVec::zeros(n),
+                noise_mean: AVec::zeros(n),
+                noise_std: AVec::zeros(n),
                 noisy: false,
                 rng: NormalStream::new(seed, p as u64),
-                z: vec![0.0; n.div_ceil(BLOCK) * BLOCK],
+                z: AVec::zeros(n.div_ceil(BLOCK) * BLOCK),
                 fired_mask: vec![0; n],
                 forced: Vec::new(),
                 forced_flag: vec![false; n],
@@ -302,8 +303,8 @@ impl Network {
             cfg: cfg.clone(),
             engine,
             seed,
-            traces: pops.iter().map(|p| vec![0.0; padded(p.n)]).collect(),
-            syn: pops.iter().map(|p| vec![0.0; padded(p.n)]).collect(),
+            traces: pops.iter().map(|p| AVec::zeros(padded(p.n))).collect(),
+            syn: pops.iter().map(|p| AVec::zeros(padded(p.n))).collect(),
             fired: pops.iter().map(|p| Vec::with_capacity(p.n)).collect(),
             pops,
             groups,
@@ -960,11 +961,11 @@ impl Network {
             }
             let rng = NormalStream::from_state(s).ok_or_else(|| bad("all-zero generator lane"))?;
             let pop = &mut net.pops[p];
-            pop.v = v;
-            pop.u = u;
-            pop.drive = drive;
-            pop.noise_mean = mean;
-            pop.noise_std = std;
+            pop.v = AVec::from(&v[..]);
+            pop.u = AVec::from(&u[..]);
+            pop.drive = AVec::from(&drive[..]);
+            pop.noise_mean = AVec::from(&mean[..]);
+            pop.noise_std = AVec::from(&std[..]);
             pop.noisy = pop.noise_std.iter().any(|&s| s != 0.0);
             pop.rng = rng;
             for (k, &f) in forced.iter().enumerate() {

@@ -385,6 +385,13 @@ impl AVec {
             len,
         }
     }
+
+    /// `len` copies of `x`.
+    pub(crate) fn filled(len: usize, x: f64) -> AVec {
+        let mut v = AVec::zeros(len);
+        v.fill(x);
+        v
+    }
 }
 
 impl From<&[f64]> for AVec {
