@@ -121,7 +121,7 @@
 //! | dopamine | f64 |
 //! | learning | u8 (0 frozen, 1 on) + f64 rate |
 //! | spike-count window start, counts per group | u64, u64 × groups |
-//! | per population (name order) | v, u, drive, pending synaptic input, noise mean, noise std, trace (before the end-of-step decay, which the engine applies at the start of the next step): f64 × n each; forced-spike flags u8 × n; noise generator 4 × 8 u64 |
+//! | per population (name order) | v, u, drive, pending synaptic input, noise mean, noise std, trace (before the end-of-step decay, which the engine applies at the start of the next step): f64 × n each; forced-spike flags u8 × n; noise generator: lanes 4 × 8 u64 (word-major), fix-up generator 4 u64 |
 //! | per projection (name order) | u8 mask flag (+ u8 × pre·post when not all-to-all); engine state |
 //! | dense engine state | w, e: f64 × pre·post each, row-major |
 //! | lazy engine state | u64 window base (a step), u32 window position k, u8 window sign, u8 restart flag, f64 × (k+1) prefix sums G, f64 × (k+1)·padded(post) column levels per update, u32 row marks × pre, f64 row trace factors × pre, f64 column sums CA and CB × padded(post) each, u32 spike-period records × 4·padded(post) and f64 their jumps × 4·padded(post), f64 × pre·padded(post)·4: lines `[w×8, E×8, σA×8, σB×8]` of (pre i, posts 8b..8b+8) in the order (i, b); padded(n) = n rounded up to a multiple of 8 |

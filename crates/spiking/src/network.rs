@@ -831,10 +831,14 @@ impl Network {
             for &f in &pop.forced_flag {
                 w.u8(f as u8);
             }
-            for word in pop.rng.state() {
+            let (lanes, fix) = pop.rng.state();
+            for word in lanes {
                 for x in word {
                     w.u64(x);
                 }
+            }
+            for x in fix {
+                w.u64(x);
             }
         }
         for pr in &self.projs {
@@ -959,7 +963,12 @@ impl Network {
                     *x = r.u64("noise generator")?;
                 }
             }
-            let rng = NormalStream::from_state(s).ok_or_else(|| bad("all-zero generator lane"))?;
+            let mut fix = [0u64; 4];
+            for x in fix.iter_mut() {
+                *x = r.u64("noise generator")?;
+            }
+            let rng =
+                NormalStream::from_state(s, fix).ok_or_else(|| bad("all-zero generator state"))?;
             let pop = &mut net.pops[p];
             pop.v = AVec::from(&v[..]);
             pop.u = AVec::from(&u[..]);

@@ -5,22 +5,31 @@
 //! algorithm of `rand_xoshiro::Xoshiro256PlusPlus`, written here in
 //! structure-of-arrays form so the compiler vectorises the lanes), each
 //! seeded with four consecutive outputs of SplitMix64 started from
-//! `seed ⊕ (stream + 1) × 0x9E37_79B9_7F4A_7C15`. A test checks each lane
-//! against `rand_xoshiro`.
+//! `seed ⊕ (stream + 1) × 0x9E37_79B9_7F4A_7C15`, and the fix-up generator
+//! with the next four. A test checks each against `rand_xoshiro`.
 //!
 //! # Gaussian transform: a vectorised ziggurat
 //! Marsaglia and Tsang's ziggurat (2000) with 1024 layers of equal area
-//! under `f(x) = exp(−x²/2)`, each lane drawing one 64-bit word per sample:
-//! bits 0-9 pick the layer i, bit 10 the sign, bits 12-63 a uniform
-//! `u ∈ [0, 1)` (52 bits). The candidate `x = u × X[i]` is accepted at once
-//! when `u < X[i+1] / X[i]` (the point lies under the curve: 99.57 % of
-//! draws); this fast path runs on all lanes at once with table gathers.
-//! Lanes that miss it finish with scalar code drawing further words from
-//! their own lane: the wedge test `F[i] + u'(F[i+1] − F[i]) < f(x)` (else a
-//! fresh draw), or, in the base layer beyond `r = X[1] ≈ 4.0388`, Marsaglia's
-//! exact tail method (`a = −ln(u₁)/r`, `b = −ln(u₂)`, accept when `2b > a²`,
-//! return `r + a`). So the output is exactly N(0, 1) up to the 52-bit
-//! resolution of the uniforms, with the full tail.
+//! under `f(x) = exp(−x²/2)`. Each lane's 64-bit word gives two draws, its
+//! low and high 32-bit halves ([`BLOCK`] = 16 normals per step of the 8
+//! lanes, slot 2l and 2l+1 from lane l): bits 0-9 pick the layer i, bit
+//! 10 the sign, bits 11-31 a uniform `u` of 21 bits. The candidate `x = ±u
+//! × x[i] × 2⁻²¹` (an exact product in f64) is accepted at once when `u <
+//! k[i] = ⌊(x[i+1] / x[i]) × 2²¹⌋ − 1`, an integer test that guarantees
+//! `|x| < x[i+1]` (the point lies under the curve: 99.57 % of draws); this
+//! fast path runs on all lanes at once with table gathers. Draws that miss
+//! it finish in scalar code with further 64-bit words from a separate
+//! *fix-up* generator (a ninth xoshiro256++ state, so that the lanes'
+//! state stays in vector registers): the base layer's rectangle or
+//! Marsaglia's exact tail method beyond `r = x[1] ≈ 4.0388` (`a =
+//! −ln(u₁)/r`, `b = −ln(u₂)`, accept when `2b > a²`, return `r + a`), or
+//! the wedge test `f[i] + u'(f[i+1] − f[i]) < f(x)` (decided by the
+//! wedge's chord and tangent where they settle it, by the exponential
+//! otherwise); a rejected draw is replaced by a fresh draw of the same
+//! ziggurat on a whole 64-bit word (52-bit uniform) from the fix-up
+//! generator, repeated until accepted. So the output is exactly N(0, 1) up
+//! to the resolution of the uniforms (21 bits for the 99.6 % of draws that
+//! take the fast path), with the full tail.
 //!
 //! The tables are computed once at start-up, the tail start `r` by
 //! bisection so that the 1024 layers close at the mode, with this module's
@@ -33,14 +42,18 @@
 
 /// Independent xoshiro256++ lanes per stream.
 pub const LANES: usize = 8;
-/// Normals produced per [`NormalStream::fill`] block (one per lane).
-pub const BLOCK: usize = LANES;
+/// Normals produced per [`NormalStream::fill`] block (two per lane: one
+/// from each 32-bit half of its 64-bit output).
+pub const BLOCK: usize = 2 * LANES;
 
 /// [`LANES`] xoshiro256++ generators with a vectorised ziggurat.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct NormalStream {
     /// `s[w][lane]`: state word `w` of each lane.
     pub(crate) s: [[u64; LANES]; 4],
+    /// The fix-up generator: further words for draws that miss the fast
+    /// test (so that the lanes' state can stay in vector registers).
+    pub(crate) fix: [u64; 4],
 }
 
 /// SplitMix64, used only to expand seeds.
@@ -56,40 +69,46 @@ impl NormalStream {
     /// Stream number `stream` of the network seeded with `seed`.
     pub fn new(seed: u64, stream: u64) -> NormalStream {
         let mut sm = seed ^ stream.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let mut next_state = || loop {
+            let words = [
+                splitmix64(&mut sm),
+                splitmix64(&mut sm),
+                splitmix64(&mut sm),
+                splitmix64(&mut sm),
+            ];
+            if words != [0; 4] {
+                return words;
+            }
+        };
         let mut s = [[0u64; LANES]; 4];
         for lane in 0..LANES {
-            loop {
-                let words = [
-                    splitmix64(&mut sm),
-                    splitmix64(&mut sm),
-                    splitmix64(&mut sm),
-                    splitmix64(&mut sm),
-                ];
-                if words != [0; 4] {
-                    for (w, word) in words.into_iter().enumerate() {
-                        s[w][lane] = word;
-                    }
-                    break;
-                }
+            for (w, word) in next_state().into_iter().enumerate() {
+                s[w][lane] = word;
             }
         }
-        NormalStream { s }
+        let fix = next_state();
+        NormalStream { s, fix }
     }
 
-    /// Builds a stream from raw state words (`s[w][lane]`); `None` when a
-    /// lane's state is all zero (xoshiro's one forbidden state).
-    pub fn from_state(s: [[u64; LANES]; 4]) -> Option<NormalStream> {
+    /// Builds a stream from raw state words: `s[w][lane]` of the lanes and
+    /// the fix-up generator's four words; `None` when a generator's state
+    /// is all zero (xoshiro's one forbidden state).
+    pub fn from_state(s: [[u64; LANES]; 4], fix: [u64; 4]) -> Option<NormalStream> {
         for lane in 0..LANES {
             if (0..4).all(|w| s[w][lane] == 0) {
                 return None;
             }
         }
-        Some(NormalStream { s })
+        if fix == [0; 4] {
+            return None;
+        }
+        Some(NormalStream { s, fix })
     }
 
-    /// The raw state words, `s[w][lane]`.
-    pub fn state(&self) -> [[u64; LANES]; 4] {
-        self.s
+    /// The raw state words: `s[w][lane]` of the lanes, and the fix-up
+    /// generator's.
+    pub fn state(&self) -> ([[u64; LANES]; 4], [u64; 4]) {
+        (self.s, self.fix)
     }
 
     /// Next output of every lane (xoshiro256++).
@@ -141,28 +160,79 @@ impl NormalStream {
     }
 }
 
-/// [`fill_generic`] with AVX-512 intrinsics: the same operations (integer
-/// xoshiro steps, table lookups, one multiply, one compare), so the same
-/// bits; lanes that miss the fast test take the same scalar slow path.
+/// One 32-bit draw's fast candidate `±u × xs[i]` and whether it passes
+/// the fast test (portable form; the SIMD forms do the same operations).
+#[inline(always)]
+fn candidate(h: u32, t: &Tables) -> (f64, bool) {
+    let i = (h & LAYER_MASK as u32) as usize;
+    let u = (h >> U_SHIFT) as i32;
+    let sv = if h & (1 << SIGN_BIT) != 0 { -u } else { u };
+    (sv as f64 * t.xs[i], (u as u32) < t.k[i])
+}
+
+/// The slow path of a draw that missed the fast test, with further words
+/// from the fix-up generator `f`.
+#[cold]
+#[inline(never)]
+fn fix(f: &mut [u64; 4], h: u32, t: &Tables) -> f64 {
+    Fix(f).slow32(h, t)
+}
+
+/// The fix-up generator, borrowed.
+struct Fix<'a>(&'a mut [u64; 4]);
+
+/// The 32-bit draw of slot `s` of a block from the lanes' words.
+#[inline(always)]
+fn half(words: &[u64; LANES], s: usize) -> u32 {
+    (words[s / 2] >> (32 * (s % 2))) as u32
+}
+
+#[inline(always)]
+fn fill_generic(st: &mut NormalStream, out: &mut [f64]) {
+    let t = tables();
+    for chunk in out.chunks_exact_mut(BLOCK) {
+        let words = st.next_u64s();
+        let mut z = [0.0f64; BLOCK];
+        let mut miss = [false; BLOCK];
+        for s in 0..BLOCK {
+            let (x, fast) = candidate(half(&words, s), t);
+            z[s] = x;
+            miss[s] = !fast;
+        }
+        for s in 0..BLOCK {
+            if miss[s] {
+                z[s] = fix(&mut st.fix, half(&words, s), t);
+            }
+        }
+        chunk.copy_from_slice(&z);
+    }
+}
+
+/// [`fill_generic`] with AVX-512 intrinsics: the same integer steps,
+/// table lookups (gathers), one conversion and one multiply per slot, so
+/// the same bits; slots that miss the fast test take the same scalar
+/// slow path in the same order.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq")]
+#[target_feature(enable = "avx512f")]
 fn fill_avx512(st: &mut NormalStream, out: &mut [f64]) {
     use std::arch::x86_64::*;
     let t = tables();
-    // SAFETY: the state words are arrays of 8 u64, the tables hold 257 and
-    // 1024 f64 and the indices are < 1024, each chunk holds 8 f64.
+    // SAFETY: the state words are arrays of 8 u64; the table indices are
+    // below 1024 = the tables' lengths; each chunk holds 16 f64.
     unsafe {
         let load = |w: &[u64; LANES]| _mm512_loadu_si512(w.as_ptr() as *const __m512i);
+        let store = |w: &mut [u64; LANES], v: __m512i| {
+            _mm512_storeu_si512(w.as_mut_ptr() as *mut __m512i, v)
+        };
         let (mut s0, mut s1, mut s2, mut s3) = (
             load(&st.s[0]),
             load(&st.s[1]),
             load(&st.s[2]),
             load(&st.s[3]),
         );
-        let byte = _mm512_set1_epi64(LAYER_MASK as i64);
-        let one_bits = _mm512_set1_epi64(ONE_BITS as i64);
-        let one = _mm512_set1_pd(1.0);
-        let bit1 = _mm512_set1_epi64(1);
+        let layer = _mm512_set1_epi32(LAYER_MASK as i32);
+        let sign = _mm512_set1_epi32(1 << SIGN_BIT);
+        let zero = _mm512_setzero_si512();
         for chunk in out.chunks_exact_mut(BLOCK) {
             let bits = _mm512_add_epi64(_mm512_rol_epi64::<23>(_mm512_add_epi64(s0, s3)), s0);
             let tt = _mm512_slli_epi64::<17>(s1);
@@ -172,47 +242,35 @@ fn fill_avx512(st: &mut NormalStream, out: &mut [f64]) {
             s0 = _mm512_xor_si512(s0, s3);
             s2 = _mm512_xor_si512(s2, tt);
             s3 = _mm512_rol_epi64::<45>(s3);
-            let i = _mm512_and_si512(bits, byte);
-            let u = _mm512_sub_pd(
-                _mm512_castsi512_pd(_mm512_or_si512(_mm512_srli_epi64::<12>(bits), one_bits)),
-                one,
+            let idx = _mm512_and_si512(bits, layer);
+            let u = _mm512_srli_epi32::<{ U_SHIFT }>(bits);
+            let neg = _mm512_test_epi32_mask(bits, sign);
+            let k = _mm512_i32gather_epi32::<4>(idx, t.k.as_ptr() as *const i32);
+            let fast = _mm512_cmplt_epu32_mask(u, k);
+            let sv = _mm512_mask_sub_epi32(u, neg, zero, u);
+            let (sv_lo, sv_hi) = (
+                _mm512_castsi512_si256(sv),
+                _mm512_extracti64x4_epi64::<1>(sv),
             );
-            let xi = _mm512_i64gather_pd::<8>(i, t.x.as_ptr());
-            let ri = _mm512_i64gather_pd::<8>(i, t.r.as_ptr());
-            let x = _mm512_mul_pd(u, xi);
-            let hit = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(u, ri);
-            let sign = _mm512_slli_epi64::<63>(_mm512_and_si512(
-                _mm512_srli_epi64::<SIGN_BIT>(bits),
-                bit1,
-            ));
-            let z = _mm512_castsi512_pd(_mm512_or_si512(_mm512_castpd_si512(x), sign));
-            _mm512_storeu_pd(chunk.as_mut_ptr(), z);
-            if hit != 0xFF {
-                let mut b = [0u64; LANES];
-                _mm512_storeu_si512(b.as_mut_ptr() as *mut __m512i, bits);
-                let store = |w: &mut [u64; LANES], v: __m512i| {
-                    _mm512_storeu_si512(w.as_mut_ptr() as *mut __m512i, v)
-                };
-                store(&mut st.s[0], s0);
-                store(&mut st.s[1], s1);
-                store(&mut st.s[2], s2);
-                store(&mut st.s[3], s3);
-                for l in 0..LANES {
-                    if hit & (1 << l) == 0 {
-                        chunk[l] = st.slow(l, b[l], t);
+            let (i_lo, i_hi) = (
+                _mm512_castsi512_si256(idx),
+                _mm512_extracti64x4_epi64::<1>(idx),
+            );
+            let xs_lo = _mm512_i32gather_pd::<8>(i_lo, t.xs.as_ptr());
+            let xs_hi = _mm512_i32gather_pd::<8>(i_hi, t.xs.as_ptr());
+            let p = chunk.as_mut_ptr();
+            _mm512_storeu_pd(p, _mm512_mul_pd(_mm512_cvtepi32_pd(sv_lo), xs_lo));
+            _mm512_storeu_pd(p.add(8), _mm512_mul_pd(_mm512_cvtepi32_pd(sv_hi), xs_hi));
+            if fast != 0xFFFF {
+                let mut words = [0u64; LANES];
+                _mm512_storeu_si512(words.as_mut_ptr() as *mut __m512i, bits);
+                for s in 0..BLOCK {
+                    if fast & (1 << s) == 0 {
+                        chunk[s] = fix(&mut st.fix, half(&words, s), t);
                     }
                 }
-                (s0, s1, s2, s3) = (
-                    load(&st.s[0]),
-                    load(&st.s[1]),
-                    load(&st.s[2]),
-                    load(&st.s[3]),
-                );
             }
         }
-        let store = |w: &mut [u64; LANES], v: __m512i| {
-            _mm512_storeu_si512(w.as_mut_ptr() as *mut __m512i, v)
-        };
         store(&mut st.s[0], s0);
         store(&mut st.s[1], s1);
         store(&mut st.s[2], s2);
@@ -220,7 +278,8 @@ fn fill_avx512(st: &mut NormalStream, out: &mut [f64]) {
     }
 }
 
-/// [`fill_generic`] with AVX2 intrinsics (two halves of 4 lanes).
+/// [`fill_generic`] with AVX2 intrinsics (two halves of 4 lanes, 8 slots
+/// each).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn fill_avx2(st: &mut NormalStream, out: &mut [f64]) {
@@ -237,10 +296,8 @@ fn fill_avx2(st: &mut NormalStream, out: &mut [f64]) {
                 s[w][h] = ld(&st.s[w], h);
             }
         }
-        let byte = _mm256_set1_epi64x(LAYER_MASK as i64);
-        let one_bits = _mm256_set1_epi64x(ONE_BITS as i64);
-        let one = _mm256_set1_pd(1.0);
-        let bit1 = _mm256_set1_epi64x(1);
+        let layer = _mm256_set1_epi32(LAYER_MASK as i32);
+        let sign = _mm256_set1_epi32(1 << SIGN_BIT);
         let rotl = |x: __m256i, k: i32| -> __m256i {
             // k is 23 or 45.
             if k == 23 {
@@ -251,7 +308,7 @@ fn fill_avx2(st: &mut NormalStream, out: &mut [f64]) {
         };
         for chunk in out.chunks_exact_mut(BLOCK) {
             let mut bits = [_mm256_setzero_si256(); 2];
-            let mut hit = 0u32;
+            let mut fast = 0u32;
             for h in 0..2 {
                 let [s0, s1, s2, s3] = [s[0][h], s[1][h], s[2][h], s[3][h]];
                 let b = _mm256_add_epi64(rotl(_mm256_add_epi64(s0, s3), 23), s0);
@@ -263,42 +320,37 @@ fn fill_avx2(st: &mut NormalStream, out: &mut [f64]) {
                 let s2 = _mm256_xor_si256(s2, tt);
                 let s3 = rotl(s3, 45);
                 (s[0][h], s[1][h], s[2][h], s[3][h]) = (s0, s1, s2, s3);
-                let i = _mm256_and_si256(b, byte);
-                let u = _mm256_sub_pd(
-                    _mm256_castsi256_pd(_mm256_or_si256(_mm256_srli_epi64::<12>(b), one_bits)),
-                    one,
+                let idx = _mm256_and_si256(b, layer);
+                let u = _mm256_srli_epi32::<{ U_SHIFT as i32 }>(b);
+                let neg = _mm256_cmpeq_epi32(_mm256_and_si256(b, sign), sign);
+                let k = _mm256_i32gather_epi32::<4>(t.k.as_ptr() as *const i32, idx);
+                // Both are below 2²¹, so the signed comparison is the unsigned one.
+                let f = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(k, u)));
+                fast |= (f as u32) << (8 * h);
+                let sv = _mm256_sub_epi32(_mm256_xor_si256(u, neg), neg);
+                let (sv_lo, sv_hi) = (
+                    _mm256_castsi256_si128(sv),
+                    _mm256_extracti128_si256::<1>(sv),
                 );
-                let xi = _mm256_i64gather_pd::<8>(t.x.as_ptr(), i);
-                let ri = _mm256_i64gather_pd::<8>(t.r.as_ptr(), i);
-                let x = _mm256_mul_pd(u, xi);
-                hit |= (_mm256_movemask_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(u, ri)) as u32) << (4 * h);
-                let sign = _mm256_slli_epi64::<63>(_mm256_and_si256(
-                    _mm256_srli_epi64::<{ SIGN_BIT as i32 }>(b),
-                    bit1,
-                ));
-                let z = _mm256_castsi256_pd(_mm256_or_si256(_mm256_castpd_si256(x), sign));
-                _mm256_storeu_pd(chunk.as_mut_ptr().add(4 * h), z);
+                let (i_lo, i_hi) = (
+                    _mm256_castsi256_si128(idx),
+                    _mm256_extracti128_si256::<1>(idx),
+                );
+                let xs_lo = _mm256_i32gather_pd::<8>(t.xs.as_ptr(), i_lo);
+                let xs_hi = _mm256_i32gather_pd::<8>(t.xs.as_ptr(), i_hi);
+                let p = chunk.as_mut_ptr().add(8 * h);
+                _mm256_storeu_pd(p, _mm256_mul_pd(_mm256_cvtepi32_pd(sv_lo), xs_lo));
+                _mm256_storeu_pd(p.add(4), _mm256_mul_pd(_mm256_cvtepi32_pd(sv_hi), xs_hi));
                 bits[h] = b;
             }
-            if hit != 0xFF {
-                let mut b = [0u64; LANES];
+            if fast != 0xFFFF {
+                let mut words = [0u64; LANES];
                 for h in 0..2 {
-                    _mm256_storeu_si256(b.as_mut_ptr().add(4 * h) as *mut __m256i, bits[h]);
-                    for w in 0..4 {
-                        _mm256_storeu_si256(
-                            st.s[w].as_mut_ptr().add(4 * h) as *mut __m256i,
-                            s[w][h],
-                        );
-                    }
+                    _mm256_storeu_si256(words.as_mut_ptr().add(4 * h) as *mut __m256i, bits[h]);
                 }
-                for l in 0..LANES {
-                    if hit & (1 << l) == 0 {
-                        chunk[l] = st.slow(l, b[l], t);
-                    }
-                }
-                for w in 0..4 {
-                    for h in 0..2 {
-                        s[w][h] = ld(&st.s[w], h);
+                for sl in 0..BLOCK {
+                    if fast & (1 << sl) == 0 {
+                        chunk[sl] = fix(&mut st.fix, half(&words, sl), t);
                     }
                 }
             }
@@ -311,57 +363,63 @@ fn fill_avx2(st: &mut NormalStream, out: &mut [f64]) {
     }
 }
 
-#[inline(always)]
-fn fill_generic(st: &mut NormalStream, out: &mut [f64]) {
-    let t = tables();
-    for chunk in out.chunks_exact_mut(BLOCK) {
-        let bits = st.next_u64s();
-        let mut z = [0.0f64; LANES];
-        let mut miss = [false; LANES];
-        for l in 0..LANES {
-            let i = (bits[l] & LAYER_MASK) as usize;
-            let u = f64::from_bits((bits[l] >> 12) | ONE_BITS) - 1.0;
-            let x = u * t.x[i];
-            miss[l] = u >= t.r[i]; // u is never NaN
-            z[l] = f64::from_bits(x.to_bits() | ((bits[l] >> SIGN_BIT) & 1) << 63);
-        }
-        for l in 0..LANES {
-            if miss[l] {
-                z[l] = st.slow(l, bits[l], t);
-            }
-        }
-        chunk.copy_from_slice(&z);
-    }
-}
-
-impl NormalStream {
-    /// Next output of one lane only.
+impl Fix<'_> {
+    /// Next output of the fix-up generator (xoshiro256++).
     #[inline]
-    fn next_lane(&mut self, l: usize) -> u64 {
-        let [s0, s1, s2, s3] = &mut self.s;
-        let r = s0[l]
-            .wrapping_add(s3[l])
-            .rotate_left(23)
-            .wrapping_add(s0[l]);
-        let t = s1[l] << 17;
-        s2[l] ^= s0[l];
-        s3[l] ^= s1[l];
-        s1[l] ^= s2[l];
-        s0[l] ^= s3[l];
-        s2[l] ^= t;
-        s3[l] = s3[l].rotate_left(45);
+    fn next_fix(&mut self) -> u64 {
+        let [s0, s1, s2, s3] = &mut *self.0;
+        let r = s0.wrapping_add(*s3).rotate_left(23).wrapping_add(*s0);
+        let t = *s1 << 17;
+        *s2 ^= *s0;
+        *s3 ^= *s1;
+        *s1 ^= *s2;
+        *s0 ^= *s3;
+        *s2 ^= t;
+        *s3 = s3.rotate_left(45);
         r
     }
 
     /// A uniform in (0, 1] from lane `l`.
-    fn unit_open0(&mut self, l: usize) -> f64 {
-        2.0 - f64::from_bits((self.next_lane(l) >> 12) | ONE_BITS)
+    fn unit_open0(&mut self) -> f64 {
+        2.0 - f64::from_bits((self.next_fix() >> 12) | ONE_BITS)
     }
 
-    /// The ziggurat's slow path for lane `l`, whose fast test failed on
-    /// the word `bits`: wedge or tail, else fresh draws from the lane.
+    /// The slow path of the 32-bit draw `h` of lane `l`, whose fast test
+    /// failed: the base layer's rectangle or its tail, or the wedge test;
+    /// when that rejects, a fresh 64-bit draw from the lane ([`Self::slow`]).
     #[cold]
-    fn slow(&mut self, l: usize, mut bits: u64, t: &Tables) -> f64 {
+    fn slow32(&mut self, h: u32, t: &Tables) -> f64 {
+        let i = (h & LAYER_MASK as u32) as usize;
+        let neg = ((h >> SIGN_BIT) as u64 & 1) << 63;
+        let (x, _) = candidate(h, t);
+        let ax = x.abs();
+        if ax < t.x[i + 1] || (i == 0 && ax < t.x[1]) {
+            // Under the curve (the fast test is conservative).
+            return x;
+        }
+        if i == 0 {
+            let r = t.x[1];
+            loop {
+                let a = -ln_unit(self.unit_open0()) / r;
+                let b = -ln_unit(self.unit_open0());
+                if b + b > a * a {
+                    return f64::from_bits((r + a).to_bits() | neg);
+                }
+            }
+        }
+        let u2 = f64::from_bits((self.next_fix() >> 12) | ONE_BITS) - 1.0;
+        if wedge_accepts(i, ax, t.f[i] + u2 * (t.f[i + 1] - t.f[i]), t) {
+            return x;
+        }
+        let bits = self.next_fix();
+        self.slow(bits, t)
+    }
+
+    /// A 64-bit ziggurat draw for lane `l` starting with the word `bits`
+    /// (52-bit uniform): fast test, wedge or tail, else fresh draws from
+    /// the lane.
+    #[cold]
+    fn slow(&mut self, mut bits: u64, t: &Tables) -> f64 {
         loop {
             let i = (bits & LAYER_MASK) as usize;
             let neg = ((bits >> SIGN_BIT) & 1) << 63;
@@ -374,21 +432,51 @@ impl NormalStream {
                 // Tail beyond r (Marsaglia 1964).
                 let r = t.x[1];
                 loop {
-                    let a = -ln_unit(self.unit_open0(l)) / r;
-                    let b = -ln_unit(self.unit_open0(l));
+                    let a = -ln_unit(self.unit_open0()) / r;
+                    let b = -ln_unit(self.unit_open0());
                     if b + b > a * a {
                         return f64::from_bits((r + a).to_bits() | neg);
                     }
                 }
             }
             // Wedge between layers i and i+1.
-            let u2 = f64::from_bits((self.next_lane(l) >> 12) | ONE_BITS) - 1.0;
-            if t.f[i] + u2 * (t.f[i + 1] - t.f[i]) < exp_neg_half_sq(x) {
+            let u2 = f64::from_bits((self.next_fix() >> 12) | ONE_BITS) - 1.0;
+            if wedge_accepts(i, x, t.f[i] + u2 * (t.f[i + 1] - t.f[i]), t) {
                 return f64::from_bits(x.to_bits() | neg);
             }
-            bits = self.next_lane(l);
+            bits = self.next_fix();
         }
     }
+}
+
+/// The wedge test of layer i ≥ 1: whether the point (x, y), `x[i+1] ≤ x
+/// ≤ x[i]` and `f[i] ≤ y ≤ f[i+1]`, lies under `exp(−x²/2)`. Where the
+/// density is convex (x ≥ 1) it lies below the chord of the wedge and
+/// above its tangent at `x[i]`; where it is concave (x ≤ 1) the other way
+/// round: points clearly (by 1e-12, far beyond the rounding of these
+/// lines) on the decided side of either line need no exponential.
+#[inline]
+fn wedge_accepts(i: usize, x: f64, y: f64, t: &Tables) -> bool {
+    let (x0, x1) = (t.x[i + 1], t.x[i]);
+    let (f0, f1) = (t.f[i + 1], t.f[i]);
+    let margin = 1e-12 * f0;
+    let chord = f1 + (f0 - f1) * ((x1 - x) / (x1 - x0));
+    if x0 >= 1.0 {
+        if y >= chord + margin {
+            return false;
+        }
+        if y < f1 + x1 * f1 * (x1 - x) - margin {
+            return true;
+        }
+    } else if x1 <= 1.0 {
+        if y < chord - margin {
+            return true;
+        }
+        if y >= f0 - x0 * f0 * (x - x0) + margin {
+            return false;
+        }
+    }
+    y < exp_neg_half_sq(x)
 }
 
 const ONE_BITS: u64 = 0x3FF0_0000_0000_0000;
@@ -402,6 +490,10 @@ const LAYERS: usize = 1 << SIGN_BIT;
 const LAYER_MASK: u64 = LAYERS as u64 - 1;
 /// The bit of a word that gives the sign (the layer bits are below it).
 const SIGN_BIT: u32 = 10;
+/// The uniform of a 32-bit draw: its bits 11-31.
+const U_SHIFT: u32 = 11;
+/// 2²¹, the resolution of a 32-bit draw's uniform.
+const U21: f64 = 2_097_152.0;
 
 /// Ziggurat tables: `x[i]` the right edge of layer i (`x[0]` the base
 /// layer's virtual width `v / f(r)`, `x[1] = r`, `x[256] = 0`), `r[i] =
@@ -411,6 +503,11 @@ pub(crate) struct Tables {
     x: [f64; LAYERS + 1],
     r: [f64; LAYERS],
     f: [f64; LAYERS + 1],
+    /// Fast test of a 32-bit draw: accept when its 21-bit uniform is below
+    /// `k[i] = ⌊r[i] × 2²¹⌋ − 1` (conservative: then `|x| < x[i+1]`).
+    k: [u32; LAYERS],
+    /// `x[i] × 2⁻²¹`: the candidate of a 32-bit draw is `±u × xs[i]`.
+    xs: [f64; LAYERS],
 }
 
 fn tables() -> &'static Tables {
@@ -451,6 +548,8 @@ fn layers(r: f64) -> (Tables, f64) {
                     x,
                     r: [0.0; LAYERS],
                     f,
+                    k: [0; LAYERS],
+                    xs: [0.0; LAYERS],
                 },
                 1.0,
             );
@@ -461,10 +560,14 @@ fn layers(r: f64) -> (Tables, f64) {
     x[LAYERS] = 0.0;
     f[LAYERS] = 1.0;
     let mut rr = [0.0; LAYERS];
+    let mut k = [0; LAYERS];
+    let mut xs = [0.0; LAYERS];
     for i in 0..LAYERS {
         rr[i] = x[i + 1] / x[i];
+        k[i] = ((rr[i] * U21) as u32).saturating_sub(1);
+        xs[i] = x[i] / U21;
     }
-    (Tables { x, r: rr, f }, closure)
+    (Tables { x, r: rr, f, k, xs }, closure)
 }
 
 /// The tail start found by [`bisect_r`] (a test checks it is still what
@@ -567,21 +670,26 @@ mod tests {
     #[test]
     fn lanes_are_xoshiro256plusplus() {
         let mut st = NormalStream::new(42, 3);
-        let state = st.state();
+        let (state, fix) = st.state();
+        let from = |words: [u64; 4]| {
+            let mut seed = [0u8; 32];
+            for w in 0..4 {
+                seed[w * 8..w * 8 + 8].copy_from_slice(&words[w].to_le_bytes());
+            }
+            rand_xoshiro::Xoshiro256PlusPlus::from_seed(seed)
+        };
         let mut refs: Vec<rand_xoshiro::Xoshiro256PlusPlus> = (0..LANES)
-            .map(|l| {
-                let mut seed = [0u8; 32];
-                for w in 0..4 {
-                    seed[w * 8..w * 8 + 8].copy_from_slice(&state[w][l].to_le_bytes());
-                }
-                rand_xoshiro::Xoshiro256PlusPlus::from_seed(seed)
-            })
+            .map(|l| from([state[0][l], state[1][l], state[2][l], state[3][l]]))
             .collect();
         for _ in 0..1000 {
             let got = st.next_u64s();
             for l in 0..LANES {
                 assert_eq!(got[l], refs[l].next_u64());
             }
+        }
+        let mut fix_ref = from(fix);
+        for _ in 0..1000 {
+            assert_eq!(Fix(&mut st.fix).next_fix(), fix_ref.next_u64());
         }
     }
 
@@ -667,5 +775,28 @@ mod tests {
         b.fill_portable(&mut y);
         assert!(x.iter().zip(&y).all(|(p, q)| p.to_bits() == q.to_bits()));
         assert_eq!(a, b);
+    }
+}
+#[cfg(test)]
+mod wedgecheck {
+    use super::*;
+    #[test]
+    fn quick_wedge_tests_agree_with_the_exponential() {
+        let t = tables();
+        let mut st = NormalStream::new(5, 0);
+        let mut disagree = 0;
+        for n in 0..2_000_000u64 {
+            let w = st.next_u64s();
+            let i = 1 + (w[0] % 1023) as usize;
+            let u = (w[1] >> 11) as f64 / (1u64 << 53) as f64;
+            let v = (w[2] >> 11) as f64 / (1u64 << 53) as f64;
+            let x = t.x[i + 1] + u * (t.x[i] - t.x[i + 1]);
+            let y = t.f[i] + v * (t.f[i + 1] - t.f[i]);
+            if wedge_accepts(i, x, y, t) != (y < exp_neg_half_sq(x)) {
+                disagree += 1;
+            }
+            let _ = n;
+        }
+        assert_eq!(disagree, 0);
     }
 }
