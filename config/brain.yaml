@@ -37,18 +37,28 @@ brain:
         current_max: 20.0           # current into each obstacle neuron at full drive
       sensory_noise_std: 2.0        # per-ms Gaussian noise std on every sensory neuron (desynchronises them)
     decoding:
-      base_speed: 0.12              # m/s, constant forward speed: the network steers
+      base_speed: 0.2               # m/s, forward speed (TurtleBot3 Burger: 0.22 max): the network steers
       turn_gain: 6.0                # rad/s per unit of smoothed (MR - ML) spikes per neuron per period
       max_angular: 1.5              # rad/s, largest commanded turn rate
       smoothing: 0.3                # (0, 1], exponential smoothing of the spike difference per period
+      # Speed governor (a collision monitor): the forward speed is scaled
+      # down linearly when the nearest ultrasonic range is below slow_range,
+      # to 0 at stop_range. It never turns; every baseline runs behind it too.
+      slow_range: 0.6               # m
+      stop_range: 0.2               # m
     exploration:
       motor_bias: 3.0               # constant current into every motor neuron (both phases)
-      babbling_std: 3.0             # training: std of the random extra current per motor group ("motor babbling")
-      babbling_hold_ms: 300         # ms a babbling draw is held
-      train_noise_std: 2.0          # training: per-ms Gaussian noise std on each motor neuron
-      background_noise_std: 2.0     # testing: per-ms Gaussian background noise std on each motor neuron, both sides alike
+      train:                        # motor babbling, so the robot tries turns
+        group_std: 3.0              # std of the random extra current per motor group, redrawn every hold_ms
+        hold_ms: 300                # ms a group draw is held
+        neuron_std: 2.0             # per-ms Gaussian noise std on each motor neuron
+      test:                         # background currents: the same law on both sides, no left/right bias
+        group_std: 1.5
+        hold_ms: 500
+        neuron_std: 2.0
     learning:
       reward_scale: 1.0             # multiplies every reward before it enters dopamine
+      baseline_tau: 20.0            # s, running mean of the reward subtracted before dopamine (reward prediction error; 0 = off)
     # The spiking network (crates/spiking, NetworkConfig). Paper: Abubaker et al. 2023, Tables 1-3.
     network:
       # Populations of Izhikevich neurons, by name (numbered in name order).

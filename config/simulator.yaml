@@ -37,10 +37,10 @@ simulator:
       target_reached: 1.0           # 1, reward on reaching the target
       collision: -1.0               # 1, punishment on collision
       near_obstacle:
-        distance: 0.25              # m, clearance below which getting closer is punished
-        gain: 10.0                  # 1/m, punishment per metre approached inside that distance
-      heading_gain: 2.0             # 1/rad, reward per radian of target-bearing error removed
-      heading_range: 3.0            # m, the heading term applies while the target is this near
+        distance: 0.4               # m, clearance below which the clearance shaping applies
+        gain: 5.0                   # 1/m, punishment per metre approached (reward per metre retreated) inside that distance
+      heading_gain: 2.0             # 1/rad, reward per radian of target-bearing error removed, while the target is seen
+      heading_range: 6.0            # m, the heading term applies while the target is this near
     # The world (crate snn-nav-world, struct WorldConfig). Every physical
     # number of the simulation lives here; the code has no defaults.
     world:
@@ -71,17 +71,19 @@ simulator:
         rays: 5                     # count, rays sampling the cone, edges included
         noise_std: 0.0              # m, std of additive Gaussian range noise (0 = exact)
       colour:
-        # Two small colour cameras (Pixy-like) at the front, looking 0.35 rad (20 deg) outwards.
+        # Two wide-angle colour cameras (fisheye blob trackers) at the front,
+        # looking 0.9 rad (52 deg) outwards: together they see 275 deg around
+        # the robot, all but a sector behind it.
         left:
           x: 0.08                   # m, forward of base_link
           y: 0.03                   # m, left of base_link
-          yaw: 0.35                 # rad, CCW from forward
+          yaw: 0.9                  # rad, CCW from forward
         right:
           x: 0.08                   # m
           y: -0.03                  # m
-          yaw: -0.35                # rad
-        max_range: 3.0              # m, farthest visible distance
-        field_of_view: 1.05         # rad, full horizontal field of view (60 deg)
+          yaw: -0.9                 # rad
+        max_range: 6.0              # m, farthest visible distance (the arena's diagonal is 5.7 m)
+        field_of_view: 3.0          # rad, full horizontal field of view (172 deg, fisheye)
         rays: 9                     # count, rays sampling the view for obstacles (sector centres)
         intensity_noise_std: 0.0    # 1, std of additive Gaussian intensity noise (intensity is in [0, 1])
       obstacles:
@@ -94,7 +96,7 @@ simulator:
         colour: { r: 0.1, g: 0.3, b: 0.9, a: 1.0 }   # 1 (each component in [0, 1]), blue
       target:
         radius: 0.1                 # m, target disc radius
-        clearance: 0.15             # m, smallest distance from the disc's edge to an obstacle or wall
+        clearance: 0.3              # m, smallest distance from the disc's edge to an obstacle or wall (the target stands in free space)
         colour: { r: 0.9, g: 0.1, b: 0.1, a: 1.0 }   # 1 (each component in [0, 1]), red
       episode:
         target_reached_distance: 0.15   # m, robot centre to target centre distance that counts as reached

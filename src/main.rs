@@ -1,6 +1,9 @@
 //! `snn-nav`: the project's command line.
 
+mod experiment;
 mod probe;
+mod setup;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -20,12 +23,20 @@ enum Command {
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
+    /// Train and test the robot in-process, without DDS (same seeds, same
+    /// outcomes as `run`).
+    Experiment(experiment::ExperimentArgs),
+    /// The in-process experiment over many training seeds in parallel:
+    /// mean and 95 % confidence interval.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
+        Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
+        Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -104,6 +104,27 @@ pub struct DecodingConfig {
     /// Smoothing of the spike-count difference, per period, in (0, 1]:
     /// 1 uses the last period alone.
     pub smoothing: f64,
+    /// Speed governor: below this nearest ultrasonic range (m) the forward
+    /// speed is scaled down linearly...
+    pub slow_range: f64,
+    /// ...reaching 0 at this range (m). Turning is not limited, so the robot
+    /// can always turn away on the spot (a circular robot turning in place
+    /// cannot hit anything).
+    pub stop_range: f64,
+}
+
+/// Random currents into the motor groups for one phase.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhaseNoise {
+    /// Each motor group gets an extra current drawn from N(0, group_std),
+    /// redrawn every `hold_ms`, independently for the two groups (the same
+    /// law on both sides: no left/right bias).
+    pub group_std: f64,
+    /// How long a group draw is held (ms).
+    pub hold_ms: u32,
+    /// Per-neuron Gaussian noise std, drawn every ms.
+    pub neuron_std: f64,
 }
 
 /// Exploration currents.
@@ -112,17 +133,11 @@ pub struct DecodingConfig {
 pub struct ExplorationConfig {
     /// Constant current into every motor neuron, both phases.
     pub motor_bias: f64,
-    /// Training ("motor babbling"): each motor group gets an extra current
-    /// drawn from N(0, babbling_std), redrawn every `babbling_hold_ms`
-    /// independently for the two groups, so the robot tries turns.
-    pub babbling_std: f64,
-    /// How long a babbling draw is held (ms).
-    pub babbling_hold_ms: u32,
-    /// Per-neuron Gaussian noise std (per ms) on motor neurons in training.
-    pub train_noise_std: f64,
-    /// Testing: per-neuron Gaussian background noise std (per ms) on motor
-    /// neurons, the same on both sides (no left/right bias).
-    pub background_noise_std: f64,
+    /// Training: "motor babbling", so that the robot tries turns.
+    pub train: PhaseNoise,
+    /// Testing: background currents that keep the robot moving and turning
+    /// when nothing is sensed.
+    pub test: PhaseNoise,
 }
 
 /// Learning.
@@ -131,6 +146,11 @@ pub struct ExplorationConfig {
 pub struct LearningConfig {
     /// Multiplies every reward before it enters dopamine.
     pub reward_scale: f64,
+    /// Time constant (s) of the running mean of the reward that is
+    /// subtracted before it enters dopamine, so that dopamine signals
+    /// reward prediction error rather than reward (0: no baseline, the
+    /// paper's rule).
+    pub baseline_tau: f64,
 }
 
 /// Every brain parameter.
@@ -196,6 +216,16 @@ impl BrainConfig {
         finite_at_least("decoding.base_speed", d.base_speed, 0.0)?;
         finite_at_least("decoding.turn_gain", d.turn_gain, 0.0)?;
         finite_at_least("decoding.max_angular", d.max_angular, 0.0)?;
+        finite_at_least("decoding.stop_range", d.stop_range, 0.0)?;
+        if !(d.slow_range.is_finite() && d.slow_range > d.stop_range) {
+            return Err(err(
+                "decoding.slow_range",
+                format!(
+                    "must be finite and > decoding.stop_range ({}), got {}",
+                    d.stop_range, d.slow_range
+                ),
+            ));
+        }
         if !(d.smoothing.is_finite() && d.smoothing > 0.0 && d.smoothing <= 1.0) {
             return Err(err(
                 "decoding.smoothing",
@@ -206,17 +236,19 @@ impl BrainConfig {
         if !x.motor_bias.is_finite() {
             return Err(err("exploration.motor_bias", "must be finite"));
         }
-        finite_at_least("exploration.babbling_std", x.babbling_std, 0.0)?;
-        if x.babbling_hold_ms == 0 {
-            return Err(err("exploration.babbling_hold_ms", "must be >= 1"));
+        for (phase, n) in [("train", &x.train), ("test", &x.test)] {
+            finite_at_least(&format!("exploration.{phase}.group_std"), n.group_std, 0.0)?;
+            finite_at_least(
+                &format!("exploration.{phase}.neuron_std"),
+                n.neuron_std,
+                0.0,
+            )?;
+            if n.hold_ms == 0 {
+                return Err(err(&format!("exploration.{phase}.hold_ms"), "must be >= 1"));
+            }
         }
-        finite_at_least("exploration.train_noise_std", x.train_noise_std, 0.0)?;
-        finite_at_least(
-            "exploration.background_noise_std",
-            x.background_noise_std,
-            0.0,
-        )?;
         finite_at_least("learning.reward_scale", self.learning.reward_scale, 0.0)?;
+        finite_at_least("learning.baseline_tau", self.learning.baseline_tau, 0.0)?;
         Ok(())
     }
 }

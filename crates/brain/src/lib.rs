@@ -4,23 +4,32 @@
 //! Once per control period (10 ms, the paper's encoding period) the brain
 //! [`tick`](Brain::tick)s:
 //!
-//! 1. the period's reward enters dopamine (`DA += reward_scale × r`,
-//!    clamped to the network's dopamine bounds);
+//! 1. in training, the period's reward enters dopamine (`DA += reward_scale
+//!    × r − baseline`, clamped to the network's dopamine bounds), where the
+//!    optional baseline is the reward's running mean (time constant
+//!    `learning.baseline_tau`), making dopamine a reward prediction error;
 //! 2. the four sensor readings become constant currents into the four
 //!    sensory groups ([`encode`]): the colour sensors drive `tarL`/`tarR`
 //!    when they see the target's colour (more current the higher the
 //!    intensity), the ultrasonic sensors drive `obsL`/`obsR` linearly from
 //!    0 at `far` to full at `near`;
-//! 3. exploration currents are set ([`ExplorationConfig`]): in training,
-//!    motor babbling (a random extra current per motor group, redrawn every
-//!    `babbling_hold_ms`) plus per-neuron noise; in testing, unbiased
-//!    per-neuron background noise, the same on both sides;
+//! 3. exploration currents are set ([`config::ExplorationConfig`]): each
+//!    motor group gets a random extra current redrawn every `hold_ms`, and
+//!    each motor neuron per-ms noise; in training these are the paper's
+//!    "motor babbling", in testing its "random background currents to
+//!    neurons on both sides (no left/right bias)", each phase with its own
+//!    amplitudes;
 //! 4. the network runs for the period (1 ms steps), learning with DA-STDP in
 //!    training and frozen in testing;
-//! 5. the motor groups' spike counts become a command ([`decode`]): a
-//!    constant forward speed, and a turn rate proportional to the smoothed
-//!    difference (MR − ML) of spikes per neuron (MR faster than ML turns
-//!    left, counter-clockwise, as a right wheel faster than the left does).
+//! 5. the motor groups' spike counts become a command ([`decode`]): a turn
+//!    rate proportional to the smoothed difference (MR − ML) of spikes per
+//!    neuron (MR faster than ML turns left, counter-clockwise, as a right
+//!    wheel faster than the left does), and a forward speed that is
+//!    constant except for the speed governor ([`governor`]): like a
+//!    robot's collision monitor, it scales the forward speed down when the
+//!    nearest ultrasonic range falls below `slow_range`, to 0 at
+//!    `stop_range`. The governor never turns: steering away is the
+//!    network's to learn, and every baseline runs behind the same governor.
 //!
 //! The command answers the readings of the same period, one period late in
 //! wall terms, as a real controller's would.
@@ -167,13 +176,35 @@ pub fn encode_obstacle(range: f32, e: &EncodingConfig) -> f64 {
     o.current_max * proximity
 }
 
-/// The command for a smoothed spike difference `d` (MR − ML, spikes per
-/// neuron per period).
-pub fn decode(d: f64, c: &DecodingConfig) -> Action {
+/// The speed governor's factor in [0, 1] for the nearest of the two
+/// ultrasonic ranges (REP-117: +inf is far, -inf is touching).
+pub fn governor(range: [f32; 2], c: &DecodingConfig) -> f64 {
+    let nearest = range
+        .iter()
+        .map(|&r| {
+            if r == f32::NEG_INFINITY {
+                0.0
+            } else {
+                f64::from(r)
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    ((nearest - c.stop_range) / (c.slow_range - c.stop_range)).clamp(0.0, 1.0)
+}
+
+/// The command for a turn rate before limiting (rad/s) and the ranges: the
+/// governed base speed, the turn rate clamped to `max_angular`.
+pub fn command(angular: f64, range: [f32; 2], c: &DecodingConfig) -> Action {
     Action {
-        linear: c.base_speed,
-        angular: (c.turn_gain * d).clamp(-c.max_angular, c.max_angular),
+        linear: c.base_speed * governor(range, c),
+        angular: angular.clamp(-c.max_angular, c.max_angular),
     }
+}
+
+/// The command for a smoothed spike difference `d` (MR − ML, spikes per
+/// neuron per period) and the ranges.
+pub fn decode(d: f64, range: [f32; 2], c: &DecodingConfig) -> Action {
+    command(c.turn_gain * d, range, c)
 }
 
 /// The brain: network, encoder, exploration and decoder.
@@ -186,6 +217,7 @@ pub struct Brain {
     babble: [f64; 2],
     babble_left_ms: u32,
     smoothed: f64,
+    baseline: f64,
     last_counts: [u64; 2],
     ticks: u64,
 }
@@ -243,6 +275,7 @@ impl Brain {
             babble: [0.0; 2],
             babble_left_ms: 0,
             smoothed: 0.0,
+            baseline: 0.0,
             last_counts: [0; 2],
             ticks: 0,
         };
@@ -254,11 +287,7 @@ impl Brain {
     /// weights and uses unbiased background noise.
     pub fn set_phase(&mut self, phase: Phase) -> Result<(), BrainError> {
         self.phase = phase;
-        let x = &self.cfg.exploration;
-        let std = match phase {
-            Phase::Train => x.train_noise_std,
-            Phase::Test => x.background_noise_std,
-        };
+        let std = self.phase_noise().neuron_std;
         let inp = |e: snn_nav_spiking::InputError| BrainError::Input(e.to_string());
         self.net
             .set_noise(self.groups.motor_pop, Noise { mean: 0.0, std })
@@ -284,13 +313,18 @@ impl Brain {
                     rate: self.cfg.network.learning_rate,
                 })
                 .map_err(inp)?,
-            Phase::Test => {
-                self.net.set_learning(Learning::Frozen).map_err(inp)?;
-                self.babble = [0.0; 2];
-                self.babble_left_ms = 0;
-            }
+            Phase::Test => self.net.set_learning(Learning::Frozen).map_err(inp)?,
         }
+        // A new phase draws its own group currents at once.
+        self.babble_left_ms = 0;
         Ok(())
+    }
+
+    fn phase_noise(&self) -> &config::PhaseNoise {
+        match self.phase {
+            Phase::Train => &self.cfg.exploration.train,
+            Phase::Test => &self.cfg.exploration.test,
+        }
     }
 
     /// The current phase.
@@ -304,10 +338,20 @@ impl Brain {
             return Err(BrainError::BadInput("NaN ultrasonic range".into()));
         }
         let inp = |e: snn_nav_spiking::InputError| BrainError::Input(e.to_string());
-        if reward != 0.0 && self.phase == Phase::Train {
-            self.net
-                .reward(f64::from(reward) * self.cfg.learning.reward_scale)
-                .map_err(inp)?;
+        if self.phase == Phase::Train {
+            let l = &self.cfg.learning;
+            let r = f64::from(reward) * l.reward_scale;
+            let rpe = if l.baseline_tau > 0.0 {
+                let dt = f64::from(self.cfg.encoding.period_ms) * 1e-3;
+                let rpe = r - self.baseline;
+                self.baseline += rpe * (dt / l.baseline_tau).min(1.0);
+                rpe
+            } else {
+                r
+            };
+            if rpe != 0.0 {
+                self.net.reward(rpe).map_err(inp)?;
+            }
         }
         let e = &self.cfg.encoding;
         for side in 0..2 {
@@ -320,32 +364,27 @@ impl Brain {
                 .set_group_current(self.groups.obs[side], o)
                 .map_err(inp)?;
         }
-        let period = e.period_ms;
-        let x = &self.cfg.exploration;
-        let mut left = period;
+        let mut left = e.period_ms;
+        let bias = self.cfg.exploration.motor_bias;
         while left > 0 {
-            // Babbling draws change only at their own boundaries, which may
+            // Group draws change only at their own boundaries, which may
             // fall inside a period: run up to each boundary.
-            if self.phase == Phase::Train && self.babble_left_ms == 0 {
-                let n = Normal::new(0.0, x.babbling_std).expect("validated std");
-                self.babble = [n.sample(&mut self.rng), n.sample(&mut self.rng)];
-                self.babble_left_ms = x.babbling_hold_ms;
+            if self.babble_left_ms == 0 {
+                let n = self.phase_noise();
+                let (std, hold) = (n.group_std, n.hold_ms);
+                let normal = Normal::new(0.0, std).expect("validated std");
+                self.babble = [normal.sample(&mut self.rng), normal.sample(&mut self.rng)];
+                self.babble_left_ms = hold;
             }
-            let chunk = if self.phase == Phase::Train {
-                left.min(self.babble_left_ms)
-            } else {
-                left
-            };
+            let chunk = left.min(self.babble_left_ms);
             for side in 0..2 {
                 self.net
-                    .set_group_current(self.groups.motor[side], x.motor_bias + self.babble[side])
+                    .set_group_current(self.groups.motor[side], bias + self.babble[side])
                     .map_err(inp)?;
             }
             self.net.run(chunk);
             left -= chunk;
-            if self.phase == Phase::Train {
-                self.babble_left_ms -= chunk;
-            }
+            self.babble_left_ms -= chunk;
         }
         let counts = self.net.take_group_spike_counts();
         let c = self.groups.motor.map(|g| counts.of(g).unwrap_or(0));
@@ -354,7 +393,7 @@ impl Brain {
         let s = self.cfg.decoding.smoothing;
         self.smoothed += s * (d - self.smoothed);
         self.ticks += 1;
-        Ok(decode(self.smoothed, &self.cfg.decoding))
+        Ok(decode(self.smoothed, input.range, &self.cfg.decoding))
     }
 
     /// Mean weight of every connection group, as `(pre, post, mean)`

@@ -405,6 +405,8 @@ pub mod shipped {
     pub const BRAIN: &str = include_str!("../../../config/brain.yaml");
     /// `config/reward.yaml`.
     pub const REWARD: &str = include_str!("../../../config/reward.yaml");
+    /// `config/experiment.yaml`.
+    pub const EXPERIMENT: &str = include_str!("../../../config/experiment.yaml");
 }
 
 #[cfg(test)]

@@ -7,13 +7,14 @@
 //! nearest obstacle as criteria, so two optional shaping terms exist, both
 //! off when their gain is 0:
 //!
-//! - **approach punishment**: while the robot's clearance to the nearest
+//! - **clearance shaping**: while the robot's clearance to the nearest
 //!   obstacle or wall is below `near_obstacle.distance`, every metre it gets
-//!   closer costs `near_obstacle.gain` (moving away costs nothing), so the
-//!   motor pattern that steered toward the obstacle is the one punished;
+//!   closer costs `near_obstacle.gain` and every metre it gets away earns
+//!   as much, so the motor pattern that steered toward the obstacle is
+//!   punished and the one that steered away rewarded;
 //! - **heading reward**: every radian by which the target's bearing gets
 //!   closer to straight ahead earns `heading_gain` (and turning away costs
-//!   as much), while the target is within `heading_range` of the robot.
+//!   as much), while the target is seen and within `heading_range`.
 //!
 //! Two front ends judge the same rule: [`GroundTruthJudge`] from the world's
 //! ground truth (the simulator), and [`SensorJudge`] from the robot's own
@@ -110,7 +111,7 @@ pub struct RewardConfig {
     pub target_reached: f64,
     /// Punishment on collision (paper: −1).
     pub collision: f64,
-    /// Approach punishment near obstacles.
+    /// Clearance shaping near obstacles.
     pub near_obstacle: NearObstacle,
     /// Reward per radian of bearing error removed (0 = off).
     pub heading_gain: f64,
@@ -207,8 +208,15 @@ impl GroundTruthJudge {
     }
 
     /// The verdict for a period ending in `gt`, with the episode's outcome
-    /// if it ended during the period.
-    pub fn judge(&mut self, gt: &GroundTruth, outcome: Option<Outcome>) -> Reward {
+    /// if it ended during the period, and whether the target is seen by a
+    /// colour sensor (the heading term needs it: what is not seen cannot
+    /// steer the robot).
+    pub fn judge(
+        &mut self,
+        gt: &GroundTruth,
+        outcome: Option<Outcome>,
+        target_seen: bool,
+    ) -> Reward {
         let mut r = Reward::NONE;
         let mut largest = 0.0;
         match outcome {
@@ -225,16 +233,12 @@ impl GroundTruthJudge {
         }
         if let (Some(prev), None) = (&self.prev, outcome) {
             let n = &self.cfg.near_obstacle;
-            if gt.obstacle_clearance < n.distance {
-                let approach = (prev.obstacle_clearance - gt.obstacle_clearance).max(0.0);
-                add(
-                    &mut r,
-                    -n.gain * approach,
-                    Cause::ObstacleNear,
-                    &mut largest,
-                );
+            if gt.obstacle_clearance < n.distance || prev.obstacle_clearance < n.distance {
+                let away = gt.obstacle_clearance - prev.obstacle_clearance;
+                add(&mut r, n.gain * away, Cause::ObstacleNear, &mut largest);
             }
-            if self.cfg.heading_gain > 0.0 && gt.target_distance < self.cfg.heading_range {
+            let heading = self.cfg.heading_gain > 0.0 && target_seen;
+            if heading && gt.target_distance < self.cfg.heading_range {
                 let turned = prev.target_bearing.abs() - gt.target_bearing.abs();
                 add(
                     &mut r,
@@ -266,7 +270,7 @@ pub struct SensorRewardConfig {
     pub collision_range: f64,
     /// Punishment on collision (once, until the range clears).
     pub collision: f64,
-    /// Approach punishment, on the smaller ultrasonic range.
+    /// Clearance shaping, on the smaller ultrasonic range.
     pub near_obstacle: NearObstacle,
     /// Reward per unit of summed target intensity gained (0 = off).
     pub intensity_gain: f64,
@@ -461,31 +465,35 @@ mod tests {
     #[test]
     fn paper_rule_and_shaping_from_ground_truth() {
         let mut j = GroundTruthJudge::new(cfg()).unwrap();
-        assert_eq!(j.judge(&gt(2.0, 0.5, 1.0), None), Reward::NONE);
+        assert_eq!(j.judge(&gt(2.0, 0.5, 1.0), None, true), Reward::NONE);
         // Turning toward the target: +2 per rad.
-        let r = j.judge(&gt(2.0, 0.4, 1.0), None);
+        let r = j.judge(&gt(2.0, 0.4, 1.0), None, true);
         assert!(
             (r.value - 0.2).abs() < 1e-12 && r.cause == Cause::Shaping,
             "{r:?}"
         );
+        // Not seen: no heading term.
+        assert_eq!(j.judge(&gt(2.0, 0.3, 1.0), None, false), Reward::NONE);
         // Inside 0.3 m and 0.05 m closer: -0.5 (heading unchanged).
-        j.judge(&gt(2.0, 0.4, 0.25), None);
-        let r = j.judge(&gt(2.0, 0.4, 0.20), None);
+        j.judge(&gt(2.0, 0.3, 0.25), None, true);
+        let r = j.judge(&gt(2.0, 0.3, 0.20), None, true);
         assert!(
             (r.value + 0.5).abs() < 1e-9 && r.cause == Cause::ObstacleNear,
             "{r:?}"
         );
-        // Moving away costs nothing.
-        assert_eq!(j.judge(&gt(2.0, 0.4, 0.22), None).value, 0.0);
+        // Moving away earns as much.
+        let r = j.judge(&gt(2.0, 0.3, 0.22), None, true);
+        assert!((r.value - 0.2).abs() < 1e-9, "{r:?}");
         assert_eq!(
-            j.judge(&gt(0.1, 0.0, 0.5), Some(Outcome::Reached)),
+            j.judge(&gt(0.1, 0.0, 0.5), Some(Outcome::Reached), true),
             Reward {
                 value: 1.0,
                 cause: Cause::TargetReached
             }
         );
         assert_eq!(
-            j.judge(&gt(1.0, 0.0, 0.0), Some(Outcome::Collided)).cause,
+            j.judge(&gt(1.0, 0.0, 0.0), Some(Outcome::Collided), true)
+                .cause,
             Cause::Collision
         );
     }

@@ -256,7 +256,8 @@ impl Session {
         };
         let started = s.started_event();
         s.judge.reset();
-        let _ = s.judge.judge(&s.world.ground_truth(), None);
+        let seen = s.target_seen();
+        let _ = s.judge.judge(&s.world.ground_truth(), None, seen);
         Ok((s, started))
     }
 
@@ -295,6 +296,11 @@ impl Session {
             start: sc.start,
             target: sc.target.position,
         }
+    }
+
+    /// Whether a colour sensor reports the target now (noise aside).
+    fn target_seen(&mut self) -> bool {
+        self.world.target_reported()
     }
 
     /// The current frame, or `None` once the last episode has ended.
@@ -337,7 +343,8 @@ impl Session {
             Err(e) => report.refused = Some(e),
         }
         let outcome = self.world.advance(self.steps_per_period);
-        self.reward = self.judge.judge(&self.world.ground_truth(), outcome);
+        let seen = self.target_seen();
+        self.reward = self.judge.judge(&self.world.ground_truth(), outcome, seen);
         if let Some(outcome) = outcome {
             self.terminal = Some(outcome);
             report.events.push(Event::Ended {
@@ -375,7 +382,8 @@ impl Session {
         self.episode = next;
         self.scenario_seed = seed;
         self.judge.reset();
-        let _ = self.judge.judge(&self.world.ground_truth(), None);
+        let seen = self.target_seen();
+        let _ = self.judge.judge(&self.world.ground_truth(), None, seen);
         report.events.push(self.started_event());
         Ok(())
     }
@@ -412,7 +420,8 @@ impl Session {
         self.budget_end =
             budget_s.map(|b| self.time_steps + (b / (self.dt_ns as f64 * 1e-9)).round() as u64);
         self.judge.reset();
-        let _ = self.judge.judge(&self.world.ground_truth(), None);
+        let seen = self.target_seen();
+        let _ = self.judge.judge(&self.world.ground_truth(), None, seen);
         Ok(self.started_event())
     }
 

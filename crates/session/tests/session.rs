@@ -79,7 +79,11 @@ fn same_seed_same_frames() {
                 f.pose.x.to_bits(),
                 f.readings.ultrasonic[0].range.to_bits(),
             ));
-            let turn = if (k / 50).is_multiple_of(2) { 0.8 } else { -0.8 };
+            let turn = if (k / 50).is_multiple_of(2) {
+                0.8
+            } else {
+                -0.8
+            };
             s.apply(Command::Twist {
                 linear: 0.15,
                 angular: turn,

@@ -524,6 +524,28 @@ impl World {
         }
     }
 
+    /// Whether either colour sensor reports the target now (its most
+    /// salient object), noise aside. Draws no noise, so it does not change
+    /// the noise sequence of [`World::sense`].
+    pub fn target_reported(&mut self) -> bool {
+        (0..2).any(|k| {
+            matches!(
+                most_salient(
+                    &self.colour[k],
+                    &self.bodies,
+                    self.target,
+                    self.target_colour,
+                    &mut self.scratch,
+                    self.x,
+                    self.y,
+                    self.c,
+                    self.s,
+                ),
+                Some((colour, _)) if colour == self.target_colour
+            )
+        })
+    }
+
     /// The robot's pose in the arena frame, heading in (−π, π].
     pub fn pose(&self) -> Pose2 {
         Pose2 {

@@ -1,0 +1,18 @@
+# The experiment (crate snn-nav-experiment, struct Protocol) and the
+# launcher that runs it: `snn-nav run` over DDS, `snn-nav experiment`
+# in-process, `snn-nav sweep` over many seeds. ROS 2 parameter-file format.
+launcher:
+  ros__parameters:
+    protocol:
+      train:
+        sim_seconds: 1000.0         # s (simulated), training budget (the paper: 1000 simulated seconds)
+        scenario_seed: 1001         # seed of the training scenarios
+      test:
+        episodes: 100               # count, testing episodes with frozen weights (the paper: 100)
+        scenario_seed: 2002         # seed of the testing scenarios (never seen in training)
+      record:
+        trajectory_every: 10        # control periods between recorded poses (10 = every 0.1 s)
+        weights_every: 1.0          # s (simulated), between group-mean-weight samples (Figure 9)
+        raster_seconds: 2.0         # s (simulated), spike raster at the start of each phase (Figures 6C, 7C)
+    seed: 1                         # seed of the brain (network and exploration)
+    obstacles: 3                    # count, obstacles per scenario (overrides world.obstacles.count)
