@@ -16,6 +16,7 @@
 //! with the controller frozen.
 
 pub mod baselines;
+pub mod record;
 pub mod stats;
 
 use serde::{Deserialize, Serialize};
@@ -24,7 +25,10 @@ use snn_nav_reward::RewardConfig;
 use snn_nav_session::{
     Command, Event, Frame, ScenarioSource, Session, SessionConfig, SessionError,
 };
+use snn_nav_reward::Cause;
 use snn_nav_world::{Outcome, WorldConfig};
+
+pub use record::{Block, RasterRecord, WeightChange, WeightMatrix};
 
 /// Why an experiment could not run.
 #[derive(Debug, thiserror::Error)]
@@ -149,7 +153,21 @@ pub trait Controller {
     fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
         None
     }
+    /// Starts recording spikes (controllers with neurons), dropping any
+    /// earlier recording.
+    fn start_raster(&mut self) {}
+    /// Stops recording and returns the spikes since `start_raster`.
+    fn take_raster(&mut self) -> Option<RasterRecord> {
+        None
+    }
+    /// The full weight matrix of the plastic projection, if any.
+    fn weight_matrix(&mut self) -> Option<WeightMatrix> {
+        None
+    }
 }
+
+/// Most spikes a raster keeps (about 10 s of the paper's network).
+pub const RASTER_CAPACITY: usize = 100_000;
 
 /// The spiking brain as a [`Controller`].
 pub struct BrainController {
@@ -200,6 +218,76 @@ impl Controller for BrainController {
 
     fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
         Some(self.brain.group_weights())
+    }
+
+    fn start_raster(&mut self) {
+        let net = self.brain.network_mut();
+        net.enable_raster(RASTER_CAPACITY);
+        net.raster_mut().clear();
+    }
+
+    fn take_raster(&mut self) -> Option<RasterRecord> {
+        let net = self.brain.network_mut();
+        // Rows: every group in network order, so the raster reads as the
+        // paper's figures (sensory groups, then motor).
+        let mut groups = Vec::new();
+        let mut row_of = std::collections::HashMap::new();
+        let mut row = 0u32;
+        for g in net.groups() {
+            groups.push(Block {
+                name: g.name.clone(),
+                start: row,
+                len: g.len as u32,
+            });
+            for (k, i) in g.range().enumerate() {
+                row_of.insert((g.population.index(), i as u32), row + k as u32);
+            }
+            row += g.len as u32;
+        }
+        let r = net.raster();
+        let t0 = r.spikes().next().map(|s| s.time_ms);
+        let spikes = r
+            .spikes()
+            .filter_map(|s| {
+                let row = row_of.get(&(s.neuron.population.index(), s.neuron.index))?;
+                Some(((s.time_ms - t0.unwrap_or(0)) as f32, *row))
+            })
+            .collect();
+        let dropped = r.dropped();
+        net.enable_raster(0);
+        Some(RasterRecord {
+            t0: 0.0,
+            duration: 0.0,
+            spikes,
+            groups,
+            dropped,
+        })
+    }
+
+    fn weight_matrix(&mut self) -> Option<WeightMatrix> {
+        let net = self.brain.network();
+        let (name, p) = net.config().projections.iter().find(|(_, p)| p.plastic)?;
+        let id = net.projection(name)?;
+        let w = net.weights(id).ok()?;
+        let blocks = |pop: &str| -> Vec<Block> {
+            net.groups()
+                .iter()
+                .filter(|g| net.population_info(g.population).is_some_and(|(n, _)| n == pop))
+                .map(|g| Block {
+                    name: g.name.clone(),
+                    start: g.start as u32,
+                    len: g.len as u32,
+                })
+                .collect()
+        };
+        let size = |pop: &str| net.population(pop).and_then(|p| net.population_info(p)).map_or(0, |i| i.1) as u32;
+        Some(WeightMatrix {
+            pre: size(&p.pre),
+            post: size(&p.post),
+            w,
+            pre_groups: blocks(&p.pre),
+            post_groups: blocks(&p.post),
+        })
     }
 }
 
@@ -317,6 +405,11 @@ pub struct PhaseResult {
     pub sim_seconds: f64,
     /// Group mean weights over time (controllers that have them).
     pub weights: Vec<WeightSample>,
+    /// Spikes over the first `record.raster_seconds` (controllers with
+    /// neurons).
+    pub raster: Option<RasterRecord>,
+    /// Weight change at the first target reward (training only).
+    pub first_reward: Option<WeightChange>,
 }
 
 impl PhaseResult {
@@ -345,7 +438,31 @@ pub fn run_phase(
     let mut periods = 0u64;
     let weights_every_ns = (record.weights_every * 1e9).round() as u64;
     let mut next_weights = t0;
+    let raster_end = t0 + (record.raster_seconds * 1e9).round() as u64;
+    let mut recording = record.raster_seconds > 0.0;
+    if recording {
+        controller.start_raster();
+    }
+    // (before, reward time, periods left) while the first reward's window
+    // is open.
+    let mut first_reward: Option<(WeightMatrix, u64, u32)> = None;
+    const FIRST_REWARD_PERIODS: u32 = 100;
     while let Some(frame) = session.frame() {
+        if recording && frame.time_ns >= raster_end {
+            recording = false;
+            result.raster = controller.take_raster().map(|mut r| {
+                r.duration = record.raster_seconds;
+                r
+            });
+        }
+        if phase == Phase::Train
+            && result.first_reward.is_none()
+            && first_reward.is_none()
+            && frame.reward.cause == Cause::TargetReached
+            && let Some(before) = controller.weight_matrix()
+        {
+            first_reward = Some((before, frame.time_ns, FIRST_REWARD_PERIODS));
+        }
         if frame.time_ns >= next_weights {
             if let Some(groups) = controller.group_weights() {
                 result.weights.push(WeightSample {
@@ -367,6 +484,21 @@ pub fn run_phase(
         }
         periods += 1;
         let action = controller.act(&frame_input(&frame), frame_reward(&frame))?;
+        if let Some((_, at, left)) = first_reward.as_mut() {
+            *left -= 1;
+            if *left == 0 {
+                let at = *at;
+                let (before, _, _) = first_reward.take().expect("open window");
+                if let Some(after) = controller.weight_matrix() {
+                    result.first_reward = Some(WeightChange {
+                        t: (at - t0) as f64 * 1e-9,
+                        window: f64::from(FIRST_REWARD_PERIODS) * setup_period_s(session),
+                        before,
+                        after,
+                    });
+                }
+            }
+        }
         let report = session.apply(action_command(action))?;
         for e in report.events {
             match e {
@@ -393,8 +525,19 @@ pub fn run_phase(
             }
         }
     }
+    if recording {
+        result.raster = controller.take_raster().map(|mut r| {
+            r.duration = (session.time_ns() - t0) as f64 * 1e-9;
+            r
+        });
+    }
     result.sim_seconds = (session.time_ns() - t0) as f64 * 1e-9;
     Ok(result)
+}
+
+fn setup_period_s(session: &Session) -> f64 {
+    let w = session.world().config();
+    f64::from(session.steps_per_period()) * w.physics.dt
 }
 
 fn open_record(e: &Event) -> Option<EpisodeRecord> {
