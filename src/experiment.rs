@@ -61,7 +61,11 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let c = Configs::load(&args.params_files, &args.params)?;
     let setup = c.setup();
     let t0 = std::time::Instant::now();
-    let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed)?;
+    let mut brain = BrainController::new(
+        c.brain.brain_config(),
+        c.launcher.seed,
+        c.launcher.protocol.record.raster_seconds,
+    )?;
     let result = run_experiment(&setup, &mut brain, true)?;
     let wall = t0.elapsed().as_secs_f64();
     if args.json {

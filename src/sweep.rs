@@ -92,7 +92,11 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     let results: Vec<anyhow::Result<ExperimentResult>> = parallel(args.seeds, jobs, |k| {
         let c = seeded(&base, k);
-        let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed)?;
+        let mut brain = BrainController::new(
+            c.brain.brain_config(),
+            c.launcher.seed,
+            c.launcher.protocol.record.raster_seconds,
+        )?;
         Ok(run_experiment(&c.setup(), &mut brain, true)?)
     });
     let results: Vec<ExperimentResult> = results.into_iter().collect::<anyhow::Result<_>>()?;

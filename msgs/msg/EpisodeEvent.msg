@@ -3,7 +3,8 @@
 # An episode starts with a freshly drawn scenario (start pose, target,
 # obstacles) and ends when the robot reaches the target, collides, or runs
 # out of time. The simulator publishes one STARTED event and one ending event
-# (REACHED, COLLIDED or TIMED_OUT) per episode, on /episode with reliable,
+# (REACHED, COLLIDED or TIMED_OUT, or TRUNCATED when a training budget cuts
+# the episode short) per episode, on /episode with reliable,
 # transient-local QoS (depth >= 10), so that late joiners still get the
 # latest events. Evaluation tools count successes from these events.
 
@@ -16,12 +17,13 @@ uint8 STARTED=0    # a new episode began: robot at the start pose
 uint8 REACHED=1    # the robot got within the success radius of the target
 uint8 COLLIDED=2   # the robot touched an obstacle or a wall
 uint8 TIMED_OUT=3  # the episode's time limit ran out first
+uint8 TRUNCATED=4  # the phase's time budget ran out first: the episode is abandoned, with no outcome
 
 # Episode number, counting from 0 in each run; the STARTED and the ending
 # event of one episode carry the same number.
 uint32 episode
 
-# What happened: STARTED, REACHED, COLLIDED or TIMED_OUT.
+# What happened: STARTED, REACHED, COLLIDED, TIMED_OUT or TRUNCATED.
 uint8 event
 
 # Phase of the experiment, free text; the project uses "train" (weights

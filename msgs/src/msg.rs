@@ -45,7 +45,8 @@ pub struct EpisodeEvent {
     /// Episode number, from 0 in each run.
     pub episode: u32,
     /// [`EpisodeEvent::STARTED`], [`EpisodeEvent::REACHED`],
-    /// [`EpisodeEvent::COLLIDED`] or [`EpisodeEvent::TIMED_OUT`].
+    /// [`EpisodeEvent::COLLIDED`], [`EpisodeEvent::TIMED_OUT`] or
+    /// [`EpisodeEvent::TRUNCATED`].
     pub event: u8,
     /// `"train"` or `"test"` (free text).
     pub phase: String,
@@ -75,6 +76,7 @@ ros_message!(EpisodeEvent, "snn_nav_msgs", "EpisodeEvent", {
     REACHED: u8 = 1,
     COLLIDED: u8 = 2,
     TIMED_OUT: u8 = 3,
+    TRUNCATED: u8 = 4,
 });
 
 impl EpisodeEvent {
@@ -90,6 +92,7 @@ impl EpisodeEvent {
             Self::REACHED => Some("REACHED"),
             Self::COLLIDED => Some("COLLIDED"),
             Self::TIMED_OUT => Some("TIMED_OUT"),
+            Self::TRUNCATED => Some("TRUNCATED"),
             _ => None,
         }
     }

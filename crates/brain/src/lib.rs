@@ -35,6 +35,7 @@
 //! wall terms, as a real controller's would.
 
 pub mod config;
+pub mod record;
 
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};

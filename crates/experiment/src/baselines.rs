@@ -70,7 +70,12 @@ impl Controller for Braitenberg {
         Ok(())
     }
 
-    fn act(&mut self, input: &SensorInput, _reward: f32) -> Result<Action, ExperimentError> {
+    fn act(
+        &mut self,
+        input: &SensorInput,
+        _reward: f32,
+        _target_reached: bool,
+    ) -> Result<Action, ExperimentError> {
         let e = &self.encoding;
         let tmax = e.target.current_seen + e.target.current_per_intensity;
         let omax = e.obstacle.current_max;

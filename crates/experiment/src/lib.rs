@@ -16,19 +16,20 @@
 //! with the controller frozen.
 
 pub mod baselines;
-pub mod record;
 pub mod stats;
 
 use serde::{Deserialize, Serialize};
 use snn_nav_brain::{Action, Brain, BrainConfig, BrainError, ColourSample, Phase, SensorInput};
+use snn_nav_reward::Cause;
 use snn_nav_reward::RewardConfig;
 use snn_nav_session::{
     Command, Event, Frame, ScenarioSource, Session, SessionConfig, SessionError,
 };
-use snn_nav_reward::Cause;
 use snn_nav_world::{Outcome, WorldConfig};
 
-pub use record::{Block, RasterRecord, WeightChange, WeightMatrix};
+pub use snn_nav_brain::record::{
+    Block, RasterRecord, Recorder, Records, WeightChange, WeightMatrix,
+};
 
 /// Why an experiment could not run.
 #[derive(Debug, thiserror::Error)]
@@ -146,50 +147,56 @@ pub trait Controller {
     /// Switches between training (learning) and testing (frozen).
     fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError>;
     /// One control period: the readings and the reward judged for the
-    /// period that just ended, to a command.
-    fn act(&mut self, input: &SensorInput, reward: f32) -> Result<Action, ExperimentError>;
+    /// period that just ended (`target_reached` when that reward is for
+    /// reaching the target), to a command.
+    fn act(
+        &mut self,
+        input: &SensorInput,
+        reward: f32,
+        target_reached: bool,
+    ) -> Result<Action, ExperimentError>;
     /// Group mean weights `(pre, post, mean)`, for controllers that have
     /// them.
     fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
         None
     }
-    /// Starts recording spikes (controllers with neurons), dropping any
-    /// earlier recording.
-    fn start_raster(&mut self) {}
-    /// Stops recording and returns the spikes since `start_raster`.
-    fn take_raster(&mut self) -> Option<RasterRecord> {
-        None
-    }
-    /// The full weight matrix of the plastic projection, if any.
-    fn weight_matrix(&mut self) -> Option<WeightMatrix> {
+    /// What the controller recorded for figures (rasters, the first-reward
+    /// weight change), taken once.
+    fn take_records(&mut self) -> Option<Records> {
         None
     }
 }
-
-/// Most spikes a raster keeps (about 10 s of the paper's network).
-pub const RASTER_CAPACITY: usize = 100_000;
 
 /// The spiking brain as a [`Controller`].
 pub struct BrainController {
     brain: Brain,
     name: String,
+    recorder: Recorder,
 }
 
 impl BrainController {
-    /// A fresh brain from `cfg` and `seed`.
-    pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, ExperimentError> {
-        Ok(Self {
-            brain: Brain::new(cfg, seed)?,
-            name: "snn".into(),
-        })
+    /// A fresh brain from `cfg` and `seed`, recording rasters of
+    /// `raster_seconds` at each phase start.
+    pub fn new(cfg: BrainConfig, seed: u64, raster_seconds: f64) -> Result<Self, ExperimentError> {
+        Ok(Self::from_brain(
+            Brain::new(cfg, seed)?,
+            "snn",
+            raster_seconds,
+        ))
     }
 
     /// Wraps an existing brain under `name`.
-    pub fn from_brain(brain: Brain, name: &str) -> Self {
+    pub fn from_brain(brain: Brain, name: &str, raster_seconds: f64) -> Self {
+        let period = f64::from(brain.config().encoding.period_ms) * 1e-3;
         Self {
             brain,
             name: name.into(),
+            recorder: Recorder::new(raster_seconds, period),
         }
+    }
+
+    fn time_s(&self) -> f64 {
+        self.brain.network().time_ms() as f64 * 1e-3
     }
 
     /// The brain.
@@ -209,85 +216,31 @@ impl Controller for BrainController {
     }
 
     fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError> {
-        Ok(self.brain.set_phase(phase)?)
+        self.brain.set_phase(phase)?;
+        let t = self.time_s();
+        self.recorder.phase_started(&mut self.brain, t);
+        Ok(())
     }
 
-    fn act(&mut self, input: &SensorInput, reward: f32) -> Result<Action, ExperimentError> {
-        Ok(self.brain.tick(input, reward)?)
+    fn act(
+        &mut self,
+        input: &SensorInput,
+        reward: f32,
+        target_reached: bool,
+    ) -> Result<Action, ExperimentError> {
+        let t = self.time_s();
+        self.recorder.before_tick(&self.brain, target_reached, t);
+        let a = self.brain.tick(input, reward)?;
+        self.recorder.after_tick(&mut self.brain);
+        Ok(a)
     }
 
     fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
         Some(self.brain.group_weights())
     }
 
-    fn start_raster(&mut self) {
-        let net = self.brain.network_mut();
-        net.enable_raster(RASTER_CAPACITY);
-        net.raster_mut().clear();
-    }
-
-    fn take_raster(&mut self) -> Option<RasterRecord> {
-        let net = self.brain.network_mut();
-        // Rows: every group in network order, so the raster reads as the
-        // paper's figures (sensory groups, then motor).
-        let mut groups = Vec::new();
-        let mut row_of = std::collections::HashMap::new();
-        let mut row = 0u32;
-        for g in net.groups() {
-            groups.push(Block {
-                name: g.name.clone(),
-                start: row,
-                len: g.len as u32,
-            });
-            for (k, i) in g.range().enumerate() {
-                row_of.insert((g.population.index(), i as u32), row + k as u32);
-            }
-            row += g.len as u32;
-        }
-        let r = net.raster();
-        let t0 = r.spikes().next().map(|s| s.time_ms);
-        let spikes = r
-            .spikes()
-            .filter_map(|s| {
-                let row = row_of.get(&(s.neuron.population.index(), s.neuron.index))?;
-                Some(((s.time_ms - t0.unwrap_or(0)) as f32, *row))
-            })
-            .collect();
-        let dropped = r.dropped();
-        net.enable_raster(0);
-        Some(RasterRecord {
-            t0: 0.0,
-            duration: 0.0,
-            spikes,
-            groups,
-            dropped,
-        })
-    }
-
-    fn weight_matrix(&mut self) -> Option<WeightMatrix> {
-        let net = self.brain.network();
-        let (name, p) = net.config().projections.iter().find(|(_, p)| p.plastic)?;
-        let id = net.projection(name)?;
-        let w = net.weights(id).ok()?;
-        let blocks = |pop: &str| -> Vec<Block> {
-            net.groups()
-                .iter()
-                .filter(|g| net.population_info(g.population).is_some_and(|(n, _)| n == pop))
-                .map(|g| Block {
-                    name: g.name.clone(),
-                    start: g.start as u32,
-                    len: g.len as u32,
-                })
-                .collect()
-        };
-        let size = |pop: &str| net.population(pop).and_then(|p| net.population_info(p)).map_or(0, |i| i.1) as u32;
-        Some(WeightMatrix {
-            pre: size(&p.pre),
-            post: size(&p.post),
-            w,
-            pre_groups: blocks(&p.pre),
-            post_groups: blocks(&p.post),
-        })
+    fn take_records(&mut self) -> Option<Records> {
+        Some(self.recorder.take(&mut self.brain))
     }
 }
 
@@ -438,31 +391,7 @@ pub fn run_phase(
     let mut periods = 0u64;
     let weights_every_ns = (record.weights_every * 1e9).round() as u64;
     let mut next_weights = t0;
-    let raster_end = t0 + (record.raster_seconds * 1e9).round() as u64;
-    let mut recording = record.raster_seconds > 0.0;
-    if recording {
-        controller.start_raster();
-    }
-    // (before, reward time, periods left) while the first reward's window
-    // is open.
-    let mut first_reward: Option<(WeightMatrix, u64, u32)> = None;
-    const FIRST_REWARD_PERIODS: u32 = 100;
     while let Some(frame) = session.frame() {
-        if recording && frame.time_ns >= raster_end {
-            recording = false;
-            result.raster = controller.take_raster().map(|mut r| {
-                r.duration = record.raster_seconds;
-                r
-            });
-        }
-        if phase == Phase::Train
-            && result.first_reward.is_none()
-            && first_reward.is_none()
-            && frame.reward.cause == Cause::TargetReached
-            && let Some(before) = controller.weight_matrix()
-        {
-            first_reward = Some((before, frame.time_ns, FIRST_REWARD_PERIODS));
-        }
         if frame.time_ns >= next_weights {
             if let Some(groups) = controller.group_weights() {
                 result.weights.push(WeightSample {
@@ -483,22 +412,8 @@ pub fn run_phase(
             ]);
         }
         periods += 1;
-        let action = controller.act(&frame_input(&frame), frame_reward(&frame))?;
-        if let Some((_, at, left)) = first_reward.as_mut() {
-            *left -= 1;
-            if *left == 0 {
-                let at = *at;
-                let (before, _, _) = first_reward.take().expect("open window");
-                if let Some(after) = controller.weight_matrix() {
-                    result.first_reward = Some(WeightChange {
-                        t: (at - t0) as f64 * 1e-9,
-                        window: f64::from(FIRST_REWARD_PERIODS) * setup_period_s(session),
-                        before,
-                        after,
-                    });
-                }
-            }
-        }
+        let reached = frame.reward.cause == Cause::TargetReached;
+        let action = controller.act(&frame_input(&frame), frame_reward(&frame), reached)?;
         let report = session.apply(action_command(action))?;
         for e in report.events {
             match e {
@@ -512,9 +427,8 @@ pub fn run_phase(
                     }
                 }
                 Event::Started { .. } => current = open_record(&e),
-                Event::Truncated { .. } => {
+                Event::Truncated { stats: s, .. } => {
                     if let Some(mut rec) = current.take() {
-                        let s = session.world().stats();
                         rec.duration = s.elapsed;
                         rec.path_length = s.path_length;
                         rec.straight_line_distance = s.straight_line_distance;
@@ -525,19 +439,17 @@ pub fn run_phase(
             }
         }
     }
-    if recording {
-        result.raster = controller.take_raster().map(|mut r| {
-            r.duration = (session.time_ns() - t0) as f64 * 1e-9;
-            r
-        });
+    if let Some(mut records) = controller.take_records() {
+        result.raster = records
+            .rasters
+            .drain(..)
+            .rev()
+            .find(|(p, _)| *p == phase)
+            .map(|(_, r)| r);
+        result.first_reward = records.first_reward;
     }
     result.sim_seconds = (session.time_ns() - t0) as f64 * 1e-9;
     Ok(result)
-}
-
-fn setup_period_s(session: &Session) -> f64 {
-    let w = session.world().config();
-    f64::from(session.steps_per_period()) * w.physics.dt
 }
 
 fn open_record(e: &Event) -> Option<EpisodeRecord> {

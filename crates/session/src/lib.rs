@@ -154,12 +154,20 @@ pub enum Event {
         stats: EpisodeStats,
         /// The scenario's seed, if it has one.
         scenario_seed: Option<u64>,
+        /// Robot centre to target centre at the end (m).
+        distance_to_target: f64,
     },
     /// The time budget ran out in the middle of an episode, which is
     /// abandoned (it has no outcome and no `Ended` event).
     Truncated {
         /// Its index.
         episode: u32,
+        /// Its statistics so far.
+        stats: EpisodeStats,
+        /// The scenario's seed, if it has one.
+        scenario_seed: Option<u64>,
+        /// Robot centre to target centre at the cut (m).
+        distance_to_target: f64,
     },
     /// The sequence is over (last episode ended, or the time budget ran
     /// out): no more frames.
@@ -352,11 +360,15 @@ impl Session {
                 outcome,
                 stats: self.world.stats(),
                 scenario_seed: self.scenario_seed,
+                distance_to_target: self.world.ground_truth().target_distance,
             });
         } else if self.budget_end.is_some_and(|end| self.time_steps >= end) {
             self.finished = true;
             report.events.push(Event::Truncated {
                 episode: self.episode,
+                stats: self.world.stats(),
+                scenario_seed: self.scenario_seed,
+                distance_to_target: self.world.ground_truth().target_distance,
             });
             report.events.push(Event::Finished);
         }

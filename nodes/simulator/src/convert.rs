@@ -160,8 +160,10 @@ pub fn episode_event(e: &Event, ns: u64, phase: &str, frame_id: &str) -> Option<
             outcome,
             stats,
             scenario_seed,
+            distance_to_target,
         } => {
             m.episode = *episode;
+            m.distance_to_target = *distance_to_target;
             m.event = match outcome {
                 Outcome::Reached => EpisodeEvent::REACHED,
                 Outcome::Collided => EpisodeEvent::COLLIDED,
@@ -172,7 +174,21 @@ pub fn episode_event(e: &Event, ns: u64, phase: &str, frame_id: &str) -> Option<
             m.path_length = stats.path_length;
             m.straight_line_distance = stats.straight_line_distance;
         }
-        Event::Truncated { .. } | Event::Finished => return None,
+        Event::Truncated {
+            episode,
+            stats,
+            scenario_seed,
+            distance_to_target,
+        } => {
+            m.episode = *episode;
+            m.distance_to_target = *distance_to_target;
+            m.event = EpisodeEvent::TRUNCATED;
+            m.scenario_seed = scenario_seed.unwrap_or(0);
+            m.duration = stats.elapsed;
+            m.path_length = stats.path_length;
+            m.straight_line_distance = stats.straight_line_distance;
+        }
+        Event::Finished => return None,
     }
     Some(m)
 }

@@ -10,5 +10,7 @@ pub mod convert;
 pub mod node;
 pub mod params;
 
-pub use node::{Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorSummary};
+pub use node::{
+    Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorStatus, SimulatorSummary,
+};
 pub use params::{SimulatorParams, TimeMode};

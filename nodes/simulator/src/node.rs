@@ -63,27 +63,58 @@ pub enum SimulatorError {
 /// Requests from whoever runs the node in-process (the launcher, tests).
 #[derive(Debug)]
 pub enum Control {
-    /// Start a new episode sequence now, labelled `phase` in episode events.
+    /// Start a new episode sequence now, labelled `phase` in episode events,
+    /// optionally for a budget of simulated seconds.
     Begin {
         /// Where the scenarios come from.
         source: ScenarioSource,
         /// The label.
         phase: String,
+        /// Simulated seconds after which the sequence ends (the episode in
+        /// progress is truncated).
+        budget_s: Option<f64>,
     },
     /// Stop the node's loop.
     Shutdown,
+}
+
+/// What the node is doing, as seen through its handle.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SimulatorStatus {
+    /// The label of the current (or last) sequence.
+    pub phase: String,
+    /// Whether a sequence is running.
+    pub active: bool,
+    /// Sequences begun so far (the starting one included).
+    pub sequences: u64,
+    /// Episodes ended (outcome or truncation) in the current sequence.
+    pub episodes_ended: u64,
+    /// Simulated time (ns).
+    pub time_ns: u64,
 }
 
 /// A handle to control a running node.
 #[derive(Debug, Clone)]
 pub struct SimulatorHandle {
     tx: mpsc::UnboundedSender<Control>,
+    status: tokio::sync::watch::Receiver<SimulatorStatus>,
 }
 
 impl SimulatorHandle {
     /// Sends a request; false if the node has stopped.
     pub fn send(&self, c: Control) -> bool {
         self.tx.send(c).is_ok()
+    }
+
+    /// The node's status now.
+    pub fn status(&self) -> SimulatorStatus {
+        self.status.borrow().clone()
+    }
+
+    /// Waits until the node's status satisfies `f` (false if the node has
+    /// stopped first).
+    pub async fn wait_for(&mut self, f: impl Fn(&SimulatorStatus) -> bool) -> bool {
+        self.status.wait_for(|s| f(s)).await.is_ok()
     }
 }
 
@@ -136,6 +167,7 @@ pub struct SimulatorNode {
     throttle: WarnThrottle,
     summary: SimulatorSummary,
     active: bool,
+    status: tokio::sync::watch::Sender<SimulatorStatus>,
 }
 
 fn read_scenarios(path: &str) -> Result<ScenarioSet, SimulatorError> {
@@ -231,6 +263,13 @@ impl SimulatorNode {
         )?;
         let (ctl_tx, control) = mpsc::unbounded_channel();
         let active = params.episodes.autostart;
+        let (status, status_rx) = tokio::sync::watch::channel(SimulatorStatus {
+            phase: params.episodes.phase.clone(),
+            active,
+            sequences: u64::from(active),
+            episodes_ended: 0,
+            time_ns: 0,
+        });
         Ok((
             Self {
                 phase: params.episodes.phase.clone(),
@@ -244,8 +283,12 @@ impl SimulatorNode {
                 throttle: WarnThrottle::new(Duration::from_secs(1)),
                 summary: SimulatorSummary::default(),
                 active,
+                status,
             },
-            SimulatorHandle { tx: ctl_tx },
+            SimulatorHandle {
+                tx: ctl_tx,
+                status: status_rx,
+            },
         ))
     }
 
@@ -271,15 +314,34 @@ impl SimulatorNode {
     /// Handles a control request; returns false on shutdown.
     fn control(&mut self, c: Option<Control>) -> Result<bool, SimulatorError> {
         match c {
-            Some(Control::Begin { source, phase }) => {
-                let started = self.session.begin(source)?;
-                self.phase = phase;
+            Some(Control::Begin {
+                source,
+                phase,
+                budget_s,
+            }) => {
+                let started = self.session.begin_with_budget(source, budget_s)?;
+                self.phase = phase.clone();
                 self.active = true;
                 self.pending_started = Some(started);
+                self.status.send_modify(|s| {
+                    s.phase = phase;
+                    s.active = true;
+                    s.sequences += 1;
+                    s.episodes_ended = 0;
+                });
                 Ok(true)
             }
             Some(Control::Shutdown) | None => Ok(false),
         }
+    }
+
+    fn set_idle(&mut self) {
+        self.active = false;
+        let t = self.session.time_ns();
+        self.status.send_modify(|s| {
+            s.active = false;
+            s.time_ns = t;
+        });
     }
 
     /// Publishes the current frame (and a pending `Started` event first).
@@ -335,6 +397,12 @@ impl SimulatorNode {
     }
 
     fn publish_event(&mut self, e: &Event, ns: u64) -> Result<(), SimulatorError> {
+        if matches!(e, Event::Ended { .. } | Event::Truncated { .. }) {
+            self.status.send_modify(|s| {
+                s.episodes_ended += 1;
+                s.time_ns = ns;
+            });
+        }
         if let Event::Ended {
             episode,
             outcome,
@@ -423,7 +491,7 @@ impl SimulatorNode {
             // Answers to earlier frames must not count for this one.
             while self.incoming.try_recv().is_ok() {}
             let Some(frame) = self.publish_current()? else {
-                self.active = false;
+                self.set_idle();
                 continue;
             };
             let mut waited = Instant::now();
@@ -492,7 +560,7 @@ impl SimulatorNode {
                     };
                     self.apply(cmd)?;
                     if self.publish_current()?.is_none() {
-                        self.active = false;
+                        self.set_idle();
                     }
                 }
                 m = self.incoming.recv() => {
