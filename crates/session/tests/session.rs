@@ -117,9 +117,12 @@ fn budget_truncates_the_episode_in_progress() {
         n += 1;
     }
     assert_eq!(n, 100, "1 s at 10 ms per frame");
-    assert_eq!(
-        events,
-        vec![Event::Truncated { episode: 0 }, Event::Finished]
+    assert!(
+        matches!(
+            events[..],
+            [Event::Truncated { episode: 0, .. }, Event::Finished]
+        ),
+        "{events:?}"
     );
 }
 
