@@ -16,6 +16,7 @@ brain:
       interval: 60.0                # s (simulated in lockstep), between checkpoints
       keep: 3                       # count, checkpoints kept
     group_weights_period: 1.0       # s (simulated), between ~/group_weights messages
+    record_raster_seconds: 0.0      # s (simulated), spike raster recorded at each phase start for figures (0 = off)
     # --- The brain (crate snn-nav-brain, struct BrainConfig) -----------------
     groups:                         # network group names the brain drives and reads
       target_left: tarL

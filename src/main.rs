@@ -1,6 +1,7 @@
 //! `snn-nav`: the project's command line.
 
 mod experiment;
+mod launch;
 mod probe;
 mod setup;
 mod sweep;
@@ -20,6 +21,10 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The main job: train and test the robot with the simulator and brain
+    /// nodes in one process over DDS; prints the results table and writes
+    /// results and figures.
+    Run(launch::RunArgs),
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
@@ -34,6 +39,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Run(args) => launch::run(args, &mut std::io::stdout().lock()),
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
         Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
         Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),

@@ -26,6 +26,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use ros2_client::{Context, NodeOptions, Publisher};
+use snn_nav_brain::record::{Recorder, Records};
 use snn_nav_brain::{Action, Brain, ColourSample, Phase, SensorInput};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, Vector3};
@@ -79,6 +80,8 @@ pub enum BrainControl {
     Save(oneshot::Sender<Result<(), String>>),
     /// A copy of the network, for observation (raster, weights).
     Snapshot(oneshot::Sender<Vec<u8>>),
+    /// What the recorder collected so far (rasters, first-reward change).
+    TakeRecords(oneshot::Sender<Records>),
     /// Stop (saving the state file, if one is configured).
     Shutdown,
 }
@@ -112,6 +115,14 @@ impl BrainHandle {
         Network::decode(&rx.await.ok()?).ok()
     }
 
+    /// What the recorder collected (the rasters at each phase start, the
+    /// weight change at the first target reward).
+    pub async fn take_records(&self) -> Option<Records> {
+        let (tx, rx) = oneshot::channel();
+        self.tx.send(BrainControl::TakeRecords(tx)).ok()?;
+        rx.await.ok()
+    }
+
     /// Asks the node to stop.
     pub fn shutdown(&self) -> bool {
         self.tx.send(BrainControl::Shutdown).is_ok()
@@ -135,7 +146,7 @@ pub struct BrainSummary {
 enum Part {
     Range(usize, f32),
     Colour(usize, ColourSample),
-    Reward(f32),
+    Reward(f32, u8),
 }
 
 enum In {
@@ -148,7 +159,7 @@ enum In {
 struct Partial {
     range: [Option<f32>; 2],
     colour: [Option<ColourSample>; 2],
-    reward: Option<f32>,
+    reward: Option<(f32, u8)>,
     first_seen: Option<Instant>,
 }
 
@@ -158,11 +169,11 @@ impl Partial {
         match p {
             Part::Range(s, r) => self.range[s] = Some(r),
             Part::Colour(s, c) => self.colour[s] = Some(c),
-            Part::Reward(r) => self.reward = Some(r),
+            Part::Reward(r, c) => self.reward = Some((r, c)),
         }
     }
 
-    fn complete(&self, need_reward: bool) -> Option<(SensorInput, f32)> {
+    fn complete(&self, need_reward: bool) -> Option<(SensorInput, (f32, u8))> {
         let [Some(r0), Some(r1)] = self.range else {
             return None;
         };
@@ -171,7 +182,7 @@ impl Partial {
         };
         let reward = match (self.reward, need_reward) {
             (Some(r), _) => r,
-            (None, false) => 0.0,
+            (None, false) => (0.0, Reward::NONE),
             (None, true) => return None,
         };
         Some((
@@ -205,6 +216,8 @@ pub struct BrainNode {
     last_checkpoint_ns: u64,
     last_weights_ns: Option<u64>,
     motor_names: Vec<String>,
+    recorder: Recorder,
+    last_stamp: u64,
 }
 
 /// Checks a range reading; REP-117 allows ±inf, nothing else non-finite or
@@ -362,7 +375,7 @@ impl BrainNode {
             if m.reward.is_finite() {
                 Ok(In::Part {
                     stamp: stamp_ns(&m.header),
-                    part: Part::Reward(m.reward),
+                    part: Part::Reward(m.reward, m.cause),
                 })
             } else {
                 Err(format!("non-finite reward {}", m.reward))
@@ -386,6 +399,8 @@ impl BrainNode {
                 qos::reliable(),
             )?,
         };
+        let mut recorder = Recorder::new(params.record_raster_seconds, params.control_period);
+        recorder.phase_started(&mut brain, 0.0);
         let (ctl_tx, control) = mpsc::unbounded_channel();
         let g = &params.groups;
         let motor_names = vec![g.motor_left.clone(), g.motor_right.clone()];
@@ -403,6 +418,8 @@ impl BrainNode {
                 last_checkpoint_ns: 0,
                 last_weights_ns: None,
                 motor_names,
+                recorder,
+                last_stamp: 0,
             },
             BrainHandle { tx: ctl_tx },
         ))
@@ -445,9 +462,12 @@ impl BrainNode {
     fn control(&mut self, c: Option<BrainControl>) -> Result<bool, BrainNodeError> {
         match c {
             Some(BrainControl::SetPhase(p, ack)) => {
-                self.brain.set_phase(p)?;
-                info!(phase = %p, "phase switched");
+                self.switch_phase(p)?;
                 let _ = ack.send(());
+                Ok(true)
+            }
+            Some(BrainControl::TakeRecords(ack)) => {
+                let _ = ack.send(self.recorder.take(&mut self.brain));
                 Ok(true)
             }
             Some(BrainControl::Save(ack)) => {
@@ -477,9 +497,14 @@ impl BrainNode {
         &mut self,
         stamp: u64,
         input: &SensorInput,
-        reward: f32,
+        (reward, cause): (f32, u8),
     ) -> Result<Action, BrainNodeError> {
+        self.last_stamp = stamp;
+        let t = stamp as f64 * 1e-9;
+        self.recorder
+            .before_tick(&self.brain, cause == Reward::TARGET_REACHED, t);
         let action = self.brain.tick(input, reward)?;
+        self.recorder.after_tick(&mut self.brain);
         self.summary.ticks += 1;
         self.publish_cmd(action)?;
         let header = Header {
@@ -538,12 +563,17 @@ impl BrainNode {
         Ok(action)
     }
 
+    fn switch_phase(&mut self, p: Phase) -> Result<(), BrainNodeError> {
+        self.brain.set_phase(p)?;
+        let t = self.last_stamp as f64 * 1e-9;
+        self.recorder.phase_started(&mut self.brain, t);
+        info!(phase = %p, "phase switched");
+        Ok(())
+    }
+
     fn phase_message(&mut self, text: &str) -> Result<(), BrainNodeError> {
         match text.parse::<Phase>() {
-            Ok(p) => {
-                self.brain.set_phase(p)?;
-                info!(phase = %p, "phase switched by ~/phase");
-            }
+            Ok(p) => self.switch_phase(p)?,
             Err(e) => {
                 self.summary.dropped += 1;
                 warn_throttled!(self.throttle, "~/phase", "~/phase: {e}");
@@ -644,6 +674,7 @@ impl BrainNode {
         let mut range: [Option<(Instant, f32)>; 2] = [None; 2];
         let mut colour: [Option<(Instant, ColourSample)>; 2] = [None; 2];
         let mut reward_sum = 0.0f32;
+        let mut reward_cause = Reward::NONE;
         let mut latest_stamp = 0u64;
         let mut paused = false;
         let started = Instant::now();
@@ -663,7 +694,10 @@ impl BrainNode {
                             range: range.map(|r| r.expect("fresh").1),
                             colour: colour.map(|c| c.expect("fresh").1),
                         };
-                        let r = std::mem::take(&mut reward_sum);
+                        let r = (
+                            std::mem::take(&mut reward_sum),
+                            std::mem::replace(&mut reward_cause, Reward::NONE),
+                        );
                         let stamp = if latest_stamp > 0 {
                             latest_stamp
                         } else {
@@ -700,7 +734,12 @@ impl BrainNode {
                                 Part::Colour(s, c) => colour[s] = Some((now, c)),
                                 // Bounded whatever the rate: dopamine is
                                 // clamped, so summing beyond it adds nothing.
-                                Part::Reward(r) => reward_sum = (reward_sum + r).clamp(-1e3, 1e3),
+                                Part::Reward(r, c) => {
+                                    reward_sum = (reward_sum + r).clamp(-1e3, 1e3);
+                                    if c != Reward::NONE {
+                                        reward_cause = c;
+                                    }
+                                }
                             }
                         }
                     }

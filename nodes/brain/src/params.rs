@@ -57,6 +57,9 @@ pub struct BrainParams {
     pub checkpoint: CheckpointParams,
     /// Seconds (simulated) between `~/group_weights` messages.
     pub group_weights_period: f64,
+    /// Record a spike raster of this many seconds at each phase start, for
+    /// the figures (0: none; read through the node's handle).
+    pub record_raster_seconds: f64,
     /// The spiking network.
     pub network: NetworkConfig,
     /// Group names.
@@ -125,6 +128,15 @@ impl BrainParams {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(name, format!("must be finite and > 0, got {v}")));
             }
+        }
+        if !(self.record_raster_seconds.is_finite() && self.record_raster_seconds >= 0.0) {
+            return Err(bad(
+                "record_raster_seconds",
+                format!(
+                    "must be finite and >= 0, got {}",
+                    self.record_raster_seconds
+                ),
+            ));
         }
         let period_ms = (self.control_period * 1000.0).round();
         if period_ms as u32 != self.encoding.period_ms {

@@ -1,0 +1,548 @@
+//! `snn-nav run`, the main job: the simulator and brain nodes in one
+//! process, talking only over DDS (loopback, their own domain), in
+//! lockstep; the training phase, then the testing phase on scenarios never
+//! seen in training; the results table, JSON, CSV and figures.
+//!
+//! The launcher is a third participant: it starts each phase through the
+//! simulator's handle (a time budget for training, an episode count for
+//! testing), switches the brain's phase between them, and reads the
+//! experiment off the topics: `episode` events for the outcomes, `odom` for
+//! the trajectories, `brain/group_weights` for the weights over time. The
+//! brain's recorder gives the rasters and the first-reward weight change.
+
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context as _, bail};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use ros2_client::NodeOptions;
+use snn_nav_brain::Phase;
+use snn_nav_brain_node::{BrainHandle, BrainNode, BrainTimeMode};
+use snn_nav_experiment::{EpisodeRecord, ExperimentResult, PhaseResult, WeightSample};
+use snn_nav_msgs::RosMessage;
+use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
+use snn_nav_msgs::nav_msgs::Odometry;
+use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::{DdsScope, RosNode, dds, qos};
+use snn_nav_session::ScenarioSource;
+use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode, TimeMode};
+use snn_nav_world::Outcome;
+use tokio::sync::mpsc;
+
+use crate::setup::Configs;
+
+/// Default DDS domain of the launcher when `ROS_DOMAIN_ID` is unset: its
+/// own, away from ROS 2's default 0.
+pub const DEFAULT_DOMAIN: u16 = 77;
+
+/// Options of `snn-nav run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Extra parameter files (any of the simulator, brain, launcher
+    /// sections).
+    #[arg(long = "params-file")]
+    pub params_files: Vec<String>,
+    /// Overrides `NODE:NAME:=VALUE`, e.g. `launcher:seed:=3`.
+    #[arg(short = 'p', long = "param")]
+    pub params: Vec<String>,
+    /// Where results and figures go.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// DDS domain (default: ROS_DOMAIN_ID, else 77).
+    #[arg(long)]
+    pub domain: Option<u16>,
+    /// Interfaces DDS may use: `loopback` (default), `all`, or local IP
+    /// addresses separated by commas.
+    #[arg(long)]
+    pub dds_interfaces: Option<String>,
+    /// Skip the figures.
+    #[arg(long)]
+    pub no_figures: bool,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// What the launcher hears on the topics.
+#[derive(Debug, Default)]
+struct Heard {
+    events: Vec<EpisodeEvent>,
+    odom: Vec<(u64, [f32; 3])>,
+    weights: Vec<(u64, Vec<(String, String, f64)>)>,
+}
+
+enum Msg {
+    Event(EpisodeEvent),
+    Odom(Odometry),
+    Weights(GroupWeights),
+    Bad(String),
+}
+
+fn stamp(h: &snn_nav_msgs::std_msgs::Header) -> u64 {
+    h.stamp.sec.max(0) as u64 * 1_000_000_000 + u64::from(h.stamp.nanosec)
+}
+
+/// The running nodes and the launcher's own participant.
+pub struct Running {
+    sim: SimulatorHandle,
+    brain: BrainHandle,
+    heard: Arc<Mutex<Heard>>,
+    tasks: Vec<tokio::task::JoinHandle<anyhow::Result<()>>>,
+    trajectory_every: u32,
+    period_ns: u64,
+    _launcher: RosNode,
+}
+
+/// Brings up the two nodes and the launcher's listener on `domain`.
+pub async fn start(c: &Configs, domain: u16, scope: &DdsScope) -> anyhow::Result<Running> {
+    let mut sim_p = c.sim.clone();
+    sim_p.time_mode = TimeMode::Lockstep;
+    sim_p.episodes.autostart = false;
+    let mut brain_p = c.brain.clone();
+    brain_p.time_mode = BrainTimeMode::Lockstep;
+    brain_p.phase = Phase::Train;
+    brain_p.seed = c.launcher.seed;
+    brain_p.record_raster_seconds = c.launcher.protocol.record.raster_seconds;
+    brain_p.group_weights_period = c.launcher.protocol.record.weights_every;
+
+    let sim_ctx = dds::context(domain, scope)?;
+    let brain_ctx = dds::context(domain, scope)?;
+    let own_ctx = dds::context(domain, scope)?;
+    let (sim, sim_handle) = SimulatorNode::new(&sim_ctx, "/", "simulator", vec![], sim_p)?;
+    let (brain, brain_handle) = BrainNode::new(&brain_ctx, "/", "brain", vec![], brain_p)?;
+
+    let mut me = RosNode::new(&own_ctx, "/", "launcher", vec![], NodeOptions::new())?;
+    let (tx, mut rx) = mpsc::channel::<Msg>(65_536);
+    let events =
+        me.subscription::<EpisodeEvent>("episode", EpisodeEvent::type_name(), qos::events())?;
+    spawn_reader(events, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Event));
+    let odom = me.subscription::<Odometry>("odom", Odometry::type_name(), qos::sensor_data())?;
+    spawn_reader(odom, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Odom));
+    let weights = me.subscription::<GroupWeights>(
+        "brain/group_weights",
+        GroupWeights::type_name(),
+        qos::reliable(),
+    )?;
+    spawn_reader(weights, tx, |r| r.map_or_else(Msg::Bad, Msg::Weights));
+
+    let heard = Arc::new(Mutex::new(Heard::default()));
+    let h = heard.clone();
+    let every = u64::from(c.launcher.protocol.record.trajectory_every.max(1));
+    let period_ns = (c.sim.control_period * 1e9).round() as u64;
+    let listener = tokio::spawn(async move {
+        while let Some(m) = rx.recv().await {
+            let mut h = h.lock().expect("listener lock");
+            match m {
+                Msg::Event(e) => h.events.push(e),
+                Msg::Odom(o) => {
+                    let t = stamp(&o.header);
+                    if (t / period_ns).is_multiple_of(every) {
+                        let p = &o.pose.pose;
+                        let yaw = 2.0 * p.orientation.z.atan2(p.orientation.w);
+                        h.odom
+                            .push((t, [p.position.x as f32, p.position.y as f32, yaw as f32]));
+                    }
+                }
+                Msg::Weights(w) => {
+                    let groups = w
+                        .pre_groups
+                        .iter()
+                        .zip(&w.post_groups)
+                        .zip(&w.mean_weight)
+                        .map(|((a, b), m)| (a.clone(), b.clone(), *m))
+                        .collect();
+                    h.weights.push((stamp(&w.header), groups));
+                }
+                Msg::Bad(e) => tracing::warn!("launcher: undecodable message: {e}"),
+            }
+        }
+        Ok(())
+    });
+    let sim_task = tokio::spawn(async move {
+        sim.run().await.context("simulator node")?;
+        Ok(())
+    });
+    let brain_task = tokio::spawn(async move {
+        brain.run().await.context("brain node")?;
+        Ok(())
+    });
+    Ok(Running {
+        sim: sim_handle,
+        brain: brain_handle,
+        heard,
+        tasks: vec![sim_task, brain_task, listener],
+        trajectory_every: c.launcher.protocol.record.trajectory_every,
+        period_ns,
+        _launcher: me,
+    })
+}
+
+/// Progress display of one phase.
+struct Progress {
+    bar: Option<ProgressBar>,
+    started: Instant,
+    sim_start_ns: u64,
+}
+
+impl Progress {
+    fn new(quiet: bool, len: u64, what: &str, unit: &str) -> Self {
+        let bar = (!quiet).then(|| {
+            let b = ProgressBar::new(len);
+            b.set_style(
+                ProgressStyle::with_template(&format!(
+                    "{what:>8} [{{bar:30}}] {{pos}}/{{len}} {unit}  {{msg}}"
+                ))
+                .expect("valid template")
+                .progress_chars("=> "),
+            );
+            b
+        });
+        Self {
+            bar,
+            started: Instant::now(),
+            sim_start_ns: 0,
+        }
+    }
+
+    fn update(&self, pos: u64, ended: &[&EpisodeEvent], sim_ns: u64) {
+        let Some(b) = &self.bar else { return };
+        let done: Vec<_> = ended
+            .iter()
+            .filter(|e| e.event != EpisodeEvent::TRUNCATED)
+            .collect();
+        let reached = done
+            .iter()
+            .filter(|e| e.event == EpisodeEvent::REACHED)
+            .count();
+        let rtf = (sim_ns.saturating_sub(self.sim_start_ns)) as f64 * 1e-9
+            / self.started.elapsed().as_secs_f64().max(1e-9);
+        b.set_position(pos);
+        b.set_message(format!(
+            "episodes {}, reached {:.0} %, {:.0}x real time",
+            done.len(),
+            if done.is_empty() {
+                0.0
+            } else {
+                100.0 * reached as f64 / done.len() as f64
+            },
+            rtf
+        ));
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish();
+        }
+    }
+}
+
+impl Running {
+    /// Runs one phase to its end: `budget_s` of training, or `episodes`
+    /// testing episodes.
+    async fn phase(
+        &mut self,
+        phase: Phase,
+        source: ScenarioSource,
+        budget_s: Option<f64>,
+        quiet: bool,
+    ) -> anyhow::Result<()> {
+        if !self.brain.set_phase(phase).await {
+            bail!("the brain node stopped");
+        }
+        let sequences = self.sim.status().sequences;
+        let label = phase.to_string();
+        let (len, unit) = match (&source, budget_s) {
+            (_, Some(b)) => (b.round() as u64, "s"),
+            (
+                ScenarioSource::Generated {
+                    episodes: Some(n), ..
+                },
+                None,
+            ) => (u64::from(*n), "episodes"),
+            _ => (0, "episodes"),
+        };
+        let mut progress = Progress::new(quiet, len, &label, unit);
+        progress.sim_start_ns = self.sim.status().time_ns;
+        if !self.sim.send(Control::Begin {
+            source,
+            phase: label.clone(),
+            budget_s,
+        }) {
+            bail!("the simulator node stopped");
+        }
+        let mut sim = self.sim.clone();
+        let done = sim.wait_for(move |s| s.sequences > sequences && !s.active);
+        tokio::pin!(done);
+        let mut tick = tokio::time::interval(Duration::from_millis(200));
+        loop {
+            tokio::select! {
+                ok = &mut done => {
+                    if !ok {
+                        bail!("the simulator node stopped during {label}");
+                    }
+                    break;
+                }
+                _ = tick.tick() => {
+                    let st = self.sim.status();
+                    let h = self.heard.lock().expect("listener lock");
+                    let ended: Vec<&EpisodeEvent> =
+                        h.events.iter().filter(|e| e.phase == label && e.is_end()).collect();
+                    let pos = if budget_s.is_some() {
+                        st.time_ns.saturating_sub(progress.sim_start_ns) / 1_000_000_000
+                    } else {
+                        ended.len() as u64
+                    };
+                    progress.update(pos, &ended, h.odom.last().map_or(st.time_ns, |o| o.0));
+                }
+            }
+        }
+        // Every ending event the simulator published must have arrived.
+        let expected = self.sim.status().episodes_ended as usize;
+        let deadline = Instant::now() + Duration::from_secs(10);
+        loop {
+            let got = {
+                let h = self.heard.lock().expect("listener lock");
+                h.events
+                    .iter()
+                    .filter(|e| e.phase == label && e.is_end())
+                    .count()
+            };
+            if got >= expected {
+                break;
+            }
+            if Instant::now() > deadline {
+                bail!("{label}: {got} of {expected} episode events arrived over DDS");
+            }
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+        progress.update(len, &[], self.sim.status().time_ns);
+        progress.finish();
+        Ok(())
+    }
+
+    /// The phase's results as heard on the topics.
+    fn results(&self, label: &str) -> PhaseResult {
+        let h = self.heard.lock().expect("listener lock");
+        let mut episodes: Vec<(u64, u64, EpisodeRecord)> = Vec::new();
+        let mut open: Option<(u64, u32)> = None;
+        let mut events: Vec<&EpisodeEvent> = h.events.iter().filter(|e| e.phase == label).collect();
+        events.sort_by_key(|e| (stamp(&e.header), e.is_end()));
+        let mut phase_start = None;
+        for e in events {
+            let t = stamp(&e.header);
+            if e.event == EpisodeEvent::STARTED {
+                phase_start.get_or_insert(t);
+                open = Some((t, e.episode));
+                continue;
+            }
+            let outcome = match e.event {
+                EpisodeEvent::REACHED => Some(Outcome::Reached),
+                EpisodeEvent::COLLIDED => Some(Outcome::Collided),
+                EpisodeEvent::TIMED_OUT => Some(Outcome::TimedOut),
+                _ => None,
+            };
+            let start = open.take().map_or(t, |(s, _)| s);
+            episodes.push((
+                start,
+                t,
+                EpisodeRecord {
+                    episode: e.episode,
+                    scenario_seed: (e.scenario_seed != 0).then_some(e.scenario_seed),
+                    outcome,
+                    duration: e.duration,
+                    path_length: e.path_length,
+                    straight_line_distance: e.straight_line_distance,
+                    trajectory: Vec::new(),
+                },
+            ));
+        }
+        let mut odom = h.odom.clone();
+        odom.sort_by_key(|o| o.0);
+        odom.dedup_by_key(|o| o.0);
+        if self.trajectory_every > 0 {
+            for (start, end, rec) in &mut episodes {
+                let lo = odom.partition_point(|o| o.0 < *start);
+                let hi = odom.partition_point(|o| o.0 < *end);
+                rec.trajectory = odom[lo..hi].iter().map(|o| o.1).collect();
+            }
+        }
+        let t0 = phase_start.unwrap_or(0);
+        let end = episodes.last().map_or(t0, |e| e.1);
+        let weights = h
+            .weights
+            .iter()
+            .filter(|(t, _)| *t >= t0 && *t <= end)
+            .map(|(t, g)| WeightSample {
+                t: (t - t0) as f64 * 1e-9,
+                groups: g.clone(),
+            })
+            .collect();
+        PhaseResult {
+            sim_seconds: (end.saturating_sub(t0) + self.period_ns) as f64 * 1e-9,
+            episodes: episodes.into_iter().map(|e| e.2).collect(),
+            weights,
+            raster: None,
+            first_reward: None,
+        }
+    }
+
+    /// Stops the nodes and waits for them.
+    pub async fn stop(self) -> anyhow::Result<()> {
+        self.brain.shutdown();
+        self.sim.send(Control::Shutdown);
+        let mut tasks = self.tasks;
+        // The listener ends when its readers do; do not wait for it.
+        let listener = tasks.pop();
+        for t in tasks {
+            t.await.context("node task")??;
+        }
+        if let Some(l) = listener {
+            l.abort();
+        }
+        Ok(())
+    }
+}
+
+/// The whole experiment over DDS.
+pub async fn run_dds(
+    c: &Configs,
+    domain: u16,
+    scope: &DdsScope,
+    quiet: bool,
+) -> anyhow::Result<ExperimentResult> {
+    let p = &c.launcher.protocol;
+    let mut r = start(c, domain, scope).await?;
+    r.phase(
+        Phase::Train,
+        ScenarioSource::Generated {
+            seed: p.train.scenario_seed,
+            episodes: None,
+        },
+        Some(p.train.sim_seconds),
+        quiet,
+    )
+    .await?;
+    let mut train = r.results("train");
+    r.phase(
+        Phase::Test,
+        ScenarioSource::Generated {
+            seed: p.test.scenario_seed,
+            episodes: Some(p.test.episodes),
+        },
+        None,
+        quiet,
+    )
+    .await?;
+    let mut test = r.results("test");
+    if let Some(mut records) = r.brain.take_records().await {
+        let take = |phase| {
+            records
+                .rasters
+                .iter()
+                .rev()
+                .find(|(p, _)| *p == phase)
+                .map(|(_, r)| r.clone())
+        };
+        train.raster = take(Phase::Train);
+        test.raster = take(Phase::Test);
+        train.first_reward = records.first_reward.take();
+    }
+    r.stop().await?;
+    Ok(ExperimentResult {
+        controller: "snn".into(),
+        train,
+        test,
+    })
+}
+
+/// The per-episode CSV.
+pub fn episodes_csv(results: &[ExperimentResult]) -> String {
+    let mut s = String::from(
+        "controller,phase,episode,scenario_seed,outcome,duration_s,path_length_m,straight_line_distance_m\n",
+    );
+    for r in results {
+        for (phase, p) in [("train", &r.train), ("test", &r.test)] {
+            for e in &p.episodes {
+                s += &format!(
+                    "{},{phase},{},{},{},{},{},{}\n",
+                    r.controller,
+                    e.episode,
+                    e.scenario_seed.map_or(String::new(), |x| x.to_string()),
+                    e.outcome.map_or("truncated", |o| o.as_str()),
+                    e.duration,
+                    e.path_length,
+                    e.straight_line_distance
+                );
+            }
+        }
+    }
+    s
+}
+
+/// Writes `results.json` and `episodes.csv` atomically into `dir`.
+pub fn write_results(
+    dir: &Path,
+    json: &serde_json::Value,
+    results: &[ExperimentResult],
+) -> anyhow::Result<()> {
+    let bytes = serde_json::to_vec_pretty(json)?;
+    snn_nav_persist::write_atomic(&dir.join("results.json"), &bytes)?;
+    snn_nav_persist::write_atomic(&dir.join("episodes.csv"), episodes_csv(results).as_bytes())?;
+    Ok(())
+}
+
+/// The domain: `--domain`, else `ROS_DOMAIN_ID`, else [`DEFAULT_DOMAIN`].
+pub fn domain(arg: Option<u16>) -> anyhow::Result<u16> {
+    match arg {
+        Some(d) => Ok(dds::parse_domain_id(&d.to_string())?),
+        None if std::env::var_os("ROS_DOMAIN_ID").is_some() => Ok(dds::domain_id_from_env()?),
+        None => Ok(DEFAULT_DOMAIN),
+    }
+}
+
+/// Runs the command.
+pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
+    let c = Configs::load(&args.params_files, &args.params)?;
+    let domain = domain(args.domain)?;
+    let scope = match &args.dds_interfaces {
+        Some(s) => DdsScope::parse(s)?,
+        None => DdsScope::from_env()?,
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    let t0 = Instant::now();
+    writeln!(
+        out,
+        "snn-nav: simulator and brain nodes over DDS (domain {domain}, {}), lockstep",
+        if scope == DdsScope::Loopback {
+            "loopback"
+        } else {
+            "widened interfaces"
+        }
+    )?;
+    let result = rt.block_on(run_dds(&c, domain, &scope, args.quiet))?;
+    let wall = t0.elapsed().as_secs_f64();
+    let sim = result.train.sim_seconds + result.test.sim_seconds;
+    crate::experiment::print_result(out, &result)?;
+    writeln!(
+        out,
+        "{sim:.0} simulated s in {wall:.1} wall s ({:.0}x real time)",
+        sim / wall
+    )?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let json = serde_json::json!({
+        "seed": c.launcher.seed,
+        "obstacles": c.launcher.obstacles,
+        "protocol": c.launcher.protocol,
+        "wall_seconds": wall,
+        "results": [&result],
+    });
+    write_results(&args.out, &json, std::slice::from_ref(&result))?;
+    writeln!(out, "results: {}", args.out.join("results.json").display())?;
+    Ok(())
+}
