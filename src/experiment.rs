@@ -5,9 +5,9 @@
 use std::io::Write;
 
 use clap::Args;
-use snn_nav_experiment::{BrainController, ExperimentResult, Rates, run_experiment};
+use snn_nav_experiment::{BrainController, run_experiment};
 
-use crate::setup::Configs;
+use snn_nav_launcher::{Configs, report};
 
 /// Options of `snn-nav experiment`.
 #[derive(Debug, Args)]
@@ -22,38 +22,6 @@ pub struct ExperimentArgs {
     /// Print the results as JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-}
-
-/// One results row.
-pub fn row(out: &mut dyn Write, phase: &str, name: &str, r: &Rates) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "{name:<12} {phase:<6} {:>5} {:>8.1} {:>8.1} {:>8.1} {:>10.1} {:>7.2}",
-        r.episodes,
-        100.0 * r.reached,
-        100.0 * r.collided,
-        100.0 * r.timed_out,
-        r.mean_time_to_target,
-        r.path_ratio
-    )
-}
-
-/// The table header.
-pub fn header(out: &mut dyn Write) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "{:<12} {:<6} {:>5} {:>8} {:>8} {:>8} {:>10} {:>7}",
-        "controller", "phase", "n", "reached%", "collide%", "timeout%", "t_target_s", "path/d"
-    )
-}
-
-/// Prints one experiment's table.
-pub fn print_result(out: &mut dyn Write, r: &ExperimentResult) -> std::io::Result<()> {
-    header(out)?;
-    if !r.train.episodes.is_empty() {
-        row(out, "train", &r.controller, &r.train.rates())?;
-    }
-    row(out, "test", &r.controller, &r.test.rates())
 }
 
 /// Runs the command.
@@ -72,7 +40,7 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         serde_json::to_writer(&mut *out, &result)?;
         writeln!(out)?;
     } else {
-        print_result(out, &result)?;
+        report::print_result(out, &result)?;
         let sim = result.train.sim_seconds + result.test.sim_seconds;
         writeln!(
             out,

@@ -1,9 +1,8 @@
 //! `snn-nav`: the project's command line.
 
 mod experiment;
-mod launch;
 mod probe;
-mod setup;
+mod run;
 mod sweep;
 
 use std::process::ExitCode;
@@ -24,7 +23,7 @@ enum Command {
     /// The main job: train and test the robot with the simulator and brain
     /// nodes in one process over DDS; prints the results table and writes
     /// results and figures.
-    Run(launch::RunArgs),
+    Run(run::RunArgs),
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
@@ -39,7 +38,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Run(args) => launch::run(args, &mut std::io::stdout().lock()),
+        Command::Run(args) => run::run(args, &mut std::io::stdout().lock()),
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
         Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
         Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),

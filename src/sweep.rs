@@ -10,7 +10,7 @@ use clap::Args;
 use snn_nav_experiment::stats::MeanCi;
 use snn_nav_experiment::{BrainController, ExperimentResult, Rates, run_experiment};
 
-use crate::setup::Configs;
+use snn_nav_launcher::{Configs, report};
 
 /// Options of `snn-nav sweep`.
 #[derive(Debug, Args)]
@@ -101,10 +101,10 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     });
     let results: Vec<ExperimentResult> = results.into_iter().collect::<anyhow::Result<_>>()?;
     if args.verbose {
-        crate::experiment::header(out)?;
+        report::header(out)?;
         for (k, r) in results.iter().enumerate() {
-            crate::experiment::row(out, "train", &format!("seed {k}"), &r.train.rates())?;
-            crate::experiment::row(out, "test", &format!("seed {k}"), &r.test.rates())?;
+            report::row(out, "train", &format!("seed {k}"), &r.train.rates())?;
+            report::row(out, "test", &format!("seed {k}"), &r.test.rates())?;
         }
     }
     for phase in ["train", "test"] {

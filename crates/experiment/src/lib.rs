@@ -157,7 +157,7 @@ pub trait Controller {
     ) -> Result<Action, ExperimentError>;
     /// Group mean weights `(pre, post, mean)`, for controllers that have
     /// them.
-    fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
+    fn group_weights(&mut self) -> Option<GroupMeans> {
         None
     }
     /// What the controller recorded for figures (rasters, the first-reward
@@ -235,7 +235,7 @@ impl Controller for BrainController {
         Ok(a)
     }
 
-    fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
+    fn group_weights(&mut self) -> Option<GroupMeans> {
         Some(self.brain.group_weights())
     }
 
@@ -340,13 +340,16 @@ impl Rates {
     }
 }
 
+/// Mean weight per connection group: `(pre, post, mean)`.
+pub type GroupMeans = Vec<(String, String, f64)>;
+
 /// Group mean weights at one time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WeightSample {
     /// Simulated time since the phase began (s).
     pub t: f64,
     /// `(pre, post, mean)` per connection group.
-    pub groups: Vec<(String, String, f64)>,
+    pub groups: GroupMeans,
 }
 
 /// One phase's results.

@@ -10,17 +10,15 @@
 //! the trajectories, `brain/group_weights` for the weights over time. The
 //! brain's recorder gives the rasters and the first-reward weight change.
 
-use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, bail};
-use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use ros2_client::NodeOptions;
 use snn_nav_brain::Phase;
 use snn_nav_brain_node::{BrainHandle, BrainNode, BrainTimeMode};
-use snn_nav_experiment::{EpisodeRecord, ExperimentResult, PhaseResult, WeightSample};
+use snn_nav_experiment::{EpisodeRecord, ExperimentResult, GroupMeans, PhaseResult, WeightSample};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
 use snn_nav_msgs::nav_msgs::Odometry;
@@ -31,51 +29,23 @@ use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode, TimeMode};
 use snn_nav_world::Outcome;
 use tokio::sync::mpsc;
 
-use crate::setup::Configs;
+use crate::configs::Configs;
 
 /// Default DDS domain of the launcher when `ROS_DOMAIN_ID` is unset: its
 /// own, away from ROS 2's default 0.
 pub const DEFAULT_DOMAIN: u16 = 77;
-
-/// Options of `snn-nav run`.
-#[derive(Debug, Args)]
-pub struct RunArgs {
-    /// Extra parameter files (any of the simulator, brain, launcher
-    /// sections).
-    #[arg(long = "params-file")]
-    pub params_files: Vec<String>,
-    /// Overrides `NODE:NAME:=VALUE`, e.g. `launcher:seed:=3`.
-    #[arg(short = 'p', long = "param")]
-    pub params: Vec<String>,
-    /// Where results and figures go.
-    #[arg(long, default_value = "results")]
-    pub out: PathBuf,
-    /// DDS domain (default: ROS_DOMAIN_ID, else 77).
-    #[arg(long)]
-    pub domain: Option<u16>,
-    /// Interfaces DDS may use: `loopback` (default), `all`, or local IP
-    /// addresses separated by commas.
-    #[arg(long)]
-    pub dds_interfaces: Option<String>,
-    /// Skip the figures.
-    #[arg(long)]
-    pub no_figures: bool,
-    /// No progress bars.
-    #[arg(long)]
-    pub quiet: bool,
-}
 
 /// What the launcher hears on the topics.
 #[derive(Debug, Default)]
 struct Heard {
     events: Vec<EpisodeEvent>,
     odom: Vec<(u64, [f32; 3])>,
-    weights: Vec<(u64, Vec<(String, String, f64)>)>,
+    weights: Vec<(u64, GroupMeans)>,
 }
 
 enum Msg {
     Event(EpisodeEvent),
-    Odom(Odometry),
+    Odom(u64, [f32; 3]),
     Weights(GroupWeights),
     Bad(String),
 }
@@ -119,7 +89,17 @@ pub async fn start(c: &Configs, domain: u16, scope: &DdsScope) -> anyhow::Result
         me.subscription::<EpisodeEvent>("episode", EpisodeEvent::type_name(), qos::events())?;
     spawn_reader(events, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Event));
     let odom = me.subscription::<Odometry>("odom", Odometry::type_name(), qos::sensor_data())?;
-    spawn_reader(odom, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Odom));
+    spawn_reader(odom, tx.clone(), |r: Result<Odometry, String>| match r {
+        Ok(o) => {
+            let p = &o.pose.pose;
+            let yaw = 2.0 * p.orientation.z.atan2(p.orientation.w);
+            Msg::Odom(
+                stamp(&o.header),
+                [p.position.x as f32, p.position.y as f32, yaw as f32],
+            )
+        }
+        Err(e) => Msg::Bad(e),
+    });
     let weights = me.subscription::<GroupWeights>(
         "brain/group_weights",
         GroupWeights::type_name(),
@@ -136,13 +116,9 @@ pub async fn start(c: &Configs, domain: u16, scope: &DdsScope) -> anyhow::Result
             let mut h = h.lock().expect("listener lock");
             match m {
                 Msg::Event(e) => h.events.push(e),
-                Msg::Odom(o) => {
-                    let t = stamp(&o.header);
+                Msg::Odom(t, pose) => {
                     if (t / period_ns).is_multiple_of(every) {
-                        let p = &o.pose.pose;
-                        let yaw = 2.0 * p.orientation.z.atan2(p.orientation.w);
-                        h.odom
-                            .push((t, [p.position.x as f32, p.position.y as f32, yaw as f32]));
+                        h.odom.push((t, pose));
                     }
                 }
                 Msg::Weights(w) => {
@@ -457,42 +433,6 @@ pub async fn run_dds(
     })
 }
 
-/// The per-episode CSV.
-pub fn episodes_csv(results: &[ExperimentResult]) -> String {
-    let mut s = String::from(
-        "controller,phase,episode,scenario_seed,outcome,duration_s,path_length_m,straight_line_distance_m\n",
-    );
-    for r in results {
-        for (phase, p) in [("train", &r.train), ("test", &r.test)] {
-            for e in &p.episodes {
-                s += &format!(
-                    "{},{phase},{},{},{},{},{},{}\n",
-                    r.controller,
-                    e.episode,
-                    e.scenario_seed.map_or(String::new(), |x| x.to_string()),
-                    e.outcome.map_or("truncated", |o| o.as_str()),
-                    e.duration,
-                    e.path_length,
-                    e.straight_line_distance
-                );
-            }
-        }
-    }
-    s
-}
-
-/// Writes `results.json` and `episodes.csv` atomically into `dir`.
-pub fn write_results(
-    dir: &Path,
-    json: &serde_json::Value,
-    results: &[ExperimentResult],
-) -> anyhow::Result<()> {
-    let bytes = serde_json::to_vec_pretty(json)?;
-    snn_nav_persist::write_atomic(&dir.join("results.json"), &bytes)?;
-    snn_nav_persist::write_atomic(&dir.join("episodes.csv"), episodes_csv(results).as_bytes())?;
-    Ok(())
-}
-
 /// The domain: `--domain`, else `ROS_DOMAIN_ID`, else [`DEFAULT_DOMAIN`].
 pub fn domain(arg: Option<u16>) -> anyhow::Result<u16> {
     match arg {
@@ -500,49 +440,4 @@ pub fn domain(arg: Option<u16>) -> anyhow::Result<u16> {
         None if std::env::var_os("ROS_DOMAIN_ID").is_some() => Ok(dds::domain_id_from_env()?),
         None => Ok(DEFAULT_DOMAIN),
     }
-}
-
-/// Runs the command.
-pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
-    let c = Configs::load(&args.params_files, &args.params)?;
-    let domain = domain(args.domain)?;
-    let scope = match &args.dds_interfaces {
-        Some(s) => DdsScope::parse(s)?,
-        None => DdsScope::from_env()?,
-    };
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()?;
-    let t0 = Instant::now();
-    writeln!(
-        out,
-        "snn-nav: simulator and brain nodes over DDS (domain {domain}, {}), lockstep",
-        if scope == DdsScope::Loopback {
-            "loopback"
-        } else {
-            "widened interfaces"
-        }
-    )?;
-    let result = rt.block_on(run_dds(&c, domain, &scope, args.quiet))?;
-    let wall = t0.elapsed().as_secs_f64();
-    let sim = result.train.sim_seconds + result.test.sim_seconds;
-    crate::experiment::print_result(out, &result)?;
-    writeln!(
-        out,
-        "{sim:.0} simulated s in {wall:.1} wall s ({:.0}x real time)",
-        sim / wall
-    )?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
-    let json = serde_json::json!({
-        "seed": c.launcher.seed,
-        "obstacles": c.launcher.obstacles,
-        "protocol": c.launcher.protocol,
-        "wall_seconds": wall,
-        "results": [&result],
-    });
-    write_results(&args.out, &json, std::slice::from_ref(&result))?;
-    writeln!(out, "results: {}", args.out.join("results.json").display())?;
-    Ok(())
 }

@@ -1,0 +1,82 @@
+//! `snn-nav run`, the main job: see `snn_nav_launcher::dds`.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context as _;
+use clap::Args;
+use snn_nav_launcher::{Configs, dds, report};
+use snn_nav_ros::DdsScope;
+
+/// Options of `snn-nav run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Extra parameter files (any of the simulator, brain, launcher
+    /// sections).
+    #[arg(long = "params-file")]
+    pub params_files: Vec<String>,
+    /// Overrides `NODE:NAME:=VALUE`, e.g. `launcher:seed:=3`.
+    #[arg(short = 'p', long = "param")]
+    pub params: Vec<String>,
+    /// Where results and figures go.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// DDS domain (default: ROS_DOMAIN_ID, else 77).
+    #[arg(long)]
+    pub domain: Option<u16>,
+    /// Interfaces DDS may use: `loopback` (default), `all`, or local IP
+    /// addresses separated by commas.
+    #[arg(long)]
+    pub dds_interfaces: Option<String>,
+    /// Skip the figures.
+    #[arg(long)]
+    pub no_figures: bool,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Runs the command.
+pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
+    let c = Configs::load(&args.params_files, &args.params)?;
+    let domain = dds::domain(args.domain)?;
+    let scope = match &args.dds_interfaces {
+        Some(s) => DdsScope::parse(s)?,
+        None => DdsScope::from_env()?,
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    let t0 = Instant::now();
+    writeln!(
+        out,
+        "snn-nav: simulator and brain nodes over DDS (domain {domain}, {}), lockstep",
+        if scope == DdsScope::Loopback {
+            "loopback"
+        } else {
+            "widened interfaces"
+        }
+    )?;
+    let result = rt.block_on(dds::run_dds(&c, domain, &scope, args.quiet))?;
+    let wall = t0.elapsed().as_secs_f64();
+    let sim = result.train.sim_seconds + result.test.sim_seconds;
+    report::print_result(out, &result)?;
+    writeln!(
+        out,
+        "{sim:.0} simulated s in {wall:.1} wall s ({:.0}x real time)",
+        sim / wall
+    )?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let json = serde_json::json!({
+        "seed": c.launcher.seed,
+        "obstacles": c.launcher.obstacles,
+        "protocol": c.launcher.protocol,
+        "wall_seconds": wall,
+        "results": [&result],
+    });
+    report::write_results(&args.out, &json, std::slice::from_ref(&result))?;
+    writeln!(out, "results: {}", args.out.join("results.json").display())?;
+    Ok(())
+}

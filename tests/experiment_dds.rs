@@ -1,0 +1,51 @@
+//! The experiment over DDS (both nodes in one process, lockstep) gives the
+//! same episodes as the same experiment in-process, seed for seed.
+
+use snn_nav_experiment::{BrainController, run_experiment};
+use snn_nav_launcher::{Configs, dds};
+use snn_nav_ros::DdsScope;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn dds_lockstep_and_in_process_give_the_same_episodes() {
+    let overrides = [
+        "launcher:protocol.train.sim_seconds:=40.0".to_owned(),
+        "launcher:protocol.test.episodes:=3".into(),
+        "launcher:protocol.record.raster_seconds:=0.5".into(),
+        "launcher:seed:=5".into(),
+    ];
+    let c = Configs::load(&[], &overrides).unwrap();
+    let dds = dds::run_dds(&c, 31, &DdsScope::Loopback, true)
+        .await
+        .unwrap();
+    let mut brain = BrainController::new(
+        c.brain.brain_config(),
+        c.launcher.seed,
+        c.launcher.protocol.record.raster_seconds,
+    )
+    .unwrap();
+    let local =
+        tokio::task::spawn_blocking(move || run_experiment(&c.setup(), &mut brain, true).unwrap())
+            .await
+            .unwrap();
+    assert!(!local.train.episodes.is_empty());
+    assert_eq!(local.test.episodes.len(), 3);
+    for (phase, a, b) in [
+        ("train", &dds.train, &local.train),
+        ("test", &dds.test, &local.test),
+    ] {
+        assert_eq!(a.episodes.len(), b.episodes.len(), "{phase}: episode count");
+        for (x, y) in a.episodes.iter().zip(&b.episodes) {
+            assert_eq!(x.outcome, y.outcome, "{phase} episode {}", x.episode);
+            assert_eq!(x.scenario_seed, y.scenario_seed);
+            assert_eq!(x.duration, y.duration, "{phase} episode {}", x.episode);
+            assert_eq!(
+                x.path_length, y.path_length,
+                "{phase} episode {}",
+                x.episode
+            );
+        }
+    }
+    // The rasters recorded inside the brain node are the in-process ones.
+    assert_eq!(dds.train.raster, local.train.raster);
+    assert_eq!(dds.test.raster, local.test.raster);
+}
