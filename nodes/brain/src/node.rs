@@ -38,7 +38,7 @@ use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
-use snn_nav_spiking::Network;
+use snn_nav_spiking::{Network, NetworkConfig};
 use tokio::sync::{mpsc, oneshot};
 use tracing::{info, warn};
 
@@ -272,15 +272,24 @@ fn twist(a: Action) -> Twist {
     }
 }
 
-/// Loads the brain's network from a sealed state file.
-pub fn load_state(path: &Path) -> Result<Network, BrainNodeError> {
+/// Loads the brain's network from a sealed state file; a network of
+/// another shape than `cfg` is refused.
+pub fn load_state(path: &Path, cfg: &NetworkConfig) -> Result<Network, BrainNodeError> {
     let payload = snn_nav_persist::load(path, STATE_KIND, STATE_VERSION).map_err(|e| {
         BrainNodeError::State {
             path: path.to_owned(),
             message: e.to_string(),
         }
     })?;
-    Network::decode(&payload).map_err(|e| BrainNodeError::State {
+    decode_network(path, &payload, cfg)
+}
+
+fn decode_network(
+    path: &Path,
+    payload: &[u8],
+    cfg: &NetworkConfig,
+) -> Result<Network, BrainNodeError> {
+    Network::decode_matching(payload, cfg).map_err(|e| BrainNodeError::State {
         path: path.to_owned(),
         message: e.to_string(),
     })
@@ -318,7 +327,7 @@ impl BrainNode {
         });
         let state = Path::new(&params.state_file);
         let mut brain = if !params.state_file.is_empty() && state.exists() {
-            let net = load_state(state)?;
+            let net = load_state(state, &cfg.network)?;
             info!(path = %state.display(), "loaded network state");
             Brain::with_network(cfg, net, params.seed)?
         } else if let Some(loaded) = store
@@ -334,10 +343,7 @@ impl BrainNode {
             for (p, e) in &loaded.skipped {
                 warn!(path = %p.display(), "skipped a bad checkpoint: {e}");
             }
-            let net = Network::decode(&loaded.payload).map_err(|e| BrainNodeError::State {
-                path: loaded.path.clone(),
-                message: e.to_string(),
-            })?;
+            let net = decode_network(&loaded.path, &loaded.payload, &cfg.network)?;
             info!(path = %loaded.path.display(), "resumed from checkpoint");
             Brain::with_network(cfg, net, params.seed)?
         } else {
