@@ -16,3 +16,18 @@ launcher:
         raster_seconds: 2.0         # s (simulated), spike raster at the start of each phase (Figures 6C, 7C)
     seed: 1                         # seed of the brain (network and exploration)
     obstacles: 3                    # count, obstacles per scenario (overrides world.obstacles.count)
+    # Baselines on the same scenarios (crate snn-nav-experiment).
+    baselines:
+      braitenberg:                  # hand-wired vehicle through the brain's encoding and decoding
+        target_gain: 4.0            # rad/s per unit of target drive difference (left - right)
+        obstacle_gain: 1.0          # rad/s per unit of obstacle drive difference (right - left)
+        noise_std: 0.25             # rad/s, std of the steps of its random turn-rate walk (exploration)
+        noise_decay: 0.98           # 1, per-period decay of that walk
+      qlearning:                    # tabular Q-learning on the same sensors and reward
+        decision_periods: 10        # control periods per decision (100 ms)
+        actions: 5                  # turn rates evenly spaced in [-max_angular, max_angular]
+        alpha: 0.1                  # learning rate
+        gamma: 0.95                 # discount per decision
+        epsilon: 0.1                # exploration in training
+        ahead_margin: 0.1           # target drives closer than this read as "ahead"
+        near_level: 0.5             # obstacle drive at or above which a side is "near"

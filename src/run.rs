@@ -5,6 +5,7 @@ use std::time::Instant;
 
 use anyhow::Context as _;
 use clap::Args;
+use snn_nav_experiment::baselines::run_baselines;
 use snn_nav_launcher::{Configs, dds, report};
 use snn_nav_ros::DdsScope;
 
@@ -31,6 +32,9 @@ pub struct RunArgs {
     /// Skip the figures.
     #[arg(long)]
     pub no_figures: bool,
+    /// Skip the baselines.
+    #[arg(long)]
+    pub no_baselines: bool,
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -64,9 +68,26 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
     report::print_result(out, &result)?;
     writeln!(
         out,
-        "{sim:.0} simulated s in {wall:.1} wall s ({:.0}x real time)",
+        "{sim:.0} simulated s over DDS in {wall:.1} wall s ({:.0}x real time)",
         sim / wall
     )?;
+    let mut all = vec![result];
+    if !args.no_baselines {
+        writeln!(out, "baselines, in-process on the same scenarios:")?;
+        let b = run_baselines(
+            &c.setup(),
+            &c.brain.brain_config(),
+            &c.launcher.baselines,
+            c.launcher.seed,
+        )?;
+        for r in &b {
+            if !r.train.episodes.is_empty() {
+                report::row(out, "train", &r.controller, &r.train.rates())?;
+            }
+            report::row(out, "test", &r.controller, &r.test.rates())?;
+        }
+        all.extend(b);
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let json = serde_json::json!({
@@ -74,9 +95,9 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         "obstacles": c.launcher.obstacles,
         "protocol": c.launcher.protocol,
         "wall_seconds": wall,
-        "results": [&result],
+        "results": &all,
     });
-    report::write_results(&args.out, &json, std::slice::from_ref(&result))?;
+    report::write_results(&args.out, &json, &all)?;
     writeln!(out, "results: {}", args.out.join("results.json").display())?;
     Ok(())
 }

@@ -7,6 +7,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use clap::Args;
+use snn_nav_experiment::baselines::run_baselines;
 use snn_nav_experiment::stats::MeanCi;
 use snn_nav_experiment::{BrainController, ExperimentResult, Rates, run_experiment};
 
@@ -30,6 +31,13 @@ pub struct SweepArgs {
     /// Print every seed's row too.
     #[arg(long)]
     pub verbose: bool,
+    /// Also run the baselines (no learning, Braitenberg, Q-learning) on the
+    /// same scenarios.
+    #[arg(long)]
+    pub baselines: bool,
+    /// Write the per-seed results as JSON here.
+    #[arg(long)]
+    pub json: Option<std::path::PathBuf>,
 }
 
 /// Seed `k`'s configs: the brain seed and the training scenarios change,
@@ -90,40 +98,73 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let t0 = std::time::Instant::now();
-    let results: Vec<anyhow::Result<ExperimentResult>> = parallel(args.seeds, jobs, |k| {
+    let results: Vec<anyhow::Result<Vec<ExperimentResult>>> = parallel(args.seeds, jobs, |k| {
         let c = seeded(&base, k);
+        let setup = c.setup();
         let mut brain = BrainController::new(
             c.brain.brain_config(),
             c.launcher.seed,
             c.launcher.protocol.record.raster_seconds,
         )?;
-        Ok(run_experiment(&c.setup(), &mut brain, true)?)
+        let mut all = vec![run_experiment(&setup, &mut brain, true)?];
+        if args.baselines {
+            all.extend(run_baselines(
+                &setup,
+                &c.brain.brain_config(),
+                &c.launcher.baselines,
+                c.launcher.seed,
+            )?);
+        }
+        Ok(all)
     });
-    let results: Vec<ExperimentResult> = results.into_iter().collect::<anyhow::Result<_>>()?;
+    let results: Vec<Vec<ExperimentResult>> = results.into_iter().collect::<anyhow::Result<_>>()?;
     if args.verbose {
         report::header(out)?;
-        for (k, r) in results.iter().enumerate() {
-            report::row(out, "train", &format!("seed {k}"), &r.train.rates())?;
-            report::row(out, "test", &format!("seed {k}"), &r.test.rates())?;
+        for (k, rs) in results.iter().enumerate() {
+            for r in rs {
+                let name = format!("{} #{k}", r.controller);
+                if !r.train.episodes.is_empty() {
+                    report::row(out, "train", &name, &r.train.rates())?;
+                }
+                report::row(out, "test", &name, &r.test.rates())?;
+            }
         }
     }
-    for phase in ["train", "test"] {
-        let rates: Vec<Rates> = results
-            .iter()
-            .map(|r| {
-                if phase == "train" {
-                    r.train.rates()
-                } else {
-                    r.test.rates()
-                }
-            })
-            .collect();
-        let [reached, collided, timed_out, t, path] = summary(&rates);
-        writeln!(
-            out,
-            "snn {phase:<5} over {} seeds: reached {reached} %, collided {collided} %, timed out {timed_out} %, time to target {t} s, path/d {path}",
-            rates.len()
-        )?;
+    writeln!(
+        out,
+        "mean ± 95 % CI over {} training seeds, {} obstacles, test on the same {} scenarios:",
+        results.len(),
+        base.launcher.obstacles,
+        base.launcher.protocol.test.episodes
+    )?;
+    let n = results.first().map_or(0, Vec::len);
+    for i in 0..n {
+        let name = results[0][i].controller.clone();
+        for phase in ["train", "test"] {
+            let rates: Vec<Rates> = results
+                .iter()
+                .map(|rs| &rs[i])
+                .filter(|r| phase == "test" || !r.train.episodes.is_empty())
+                .map(|r| {
+                    if phase == "train" {
+                        r.train.rates()
+                    } else {
+                        r.test.rates()
+                    }
+                })
+                .collect();
+            if rates.is_empty() {
+                continue;
+            }
+            let [reached, collided, timed_out, t, path] = summary(&rates);
+            writeln!(
+                out,
+                "  {name:<16} {phase:<5} reached {reached} %, collided {collided} %, timed out {timed_out} %, time to target {t} s, path/d {path}"
+            )?;
+        }
+    }
+    if let Some(path) = &args.json {
+        snn_nav_persist::write_atomic(path, &serde_json::to_vec(&results)?)?;
     }
     writeln!(
         out,

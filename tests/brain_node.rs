@@ -47,14 +47,20 @@ impl FakeRobot {
         let s = qos::sensor_data();
         Self {
             us: [
-                n.publisher("ultrasonic/left", Range::type_name(), s.clone()).unwrap(),
-                n.publisher("ultrasonic/right", Range::type_name(), s.clone()).unwrap(),
+                n.publisher("ultrasonic/left", Range::type_name(), s.clone())
+                    .unwrap(),
+                n.publisher("ultrasonic/right", Range::type_name(), s.clone())
+                    .unwrap(),
             ],
             colour: [
-                n.publisher("colour/left", ColourReading::type_name(), s.clone()).unwrap(),
-                n.publisher("colour/right", ColourReading::type_name(), s).unwrap(),
+                n.publisher("colour/left", ColourReading::type_name(), s.clone())
+                    .unwrap(),
+                n.publisher("colour/right", ColourReading::type_name(), s)
+                    .unwrap(),
             ],
-            reward: n.publisher("reward", Reward::type_name(), qos::reliable()).unwrap(),
+            reward: n
+                .publisher("reward", Reward::type_name(), qos::reliable())
+                .unwrap(),
             _node: n,
         }
     }
@@ -71,8 +77,12 @@ impl FakeRobot {
             range: v,
             variance: 0.0,
         };
-        self.us[0].publish(range(range_left, "ultrasonic_left")).unwrap();
-        self.us[1].publish(range(f32::INFINITY, "ultrasonic_right")).unwrap();
+        self.us[0]
+            .publish(range(range_left, "ultrasonic_left"))
+            .unwrap();
+        self.us[1]
+            .publish(range(f32::INFINITY, "ultrasonic_right"))
+            .unwrap();
         let colour = |f: &str| ColourReading {
             header: header(ns, f),
             colour: ColorRGBA {
@@ -126,7 +136,10 @@ async fn silent_sensor_stops_the_robot_and_pauses_the_network() {
     let robot_ctx = context(41);
     let robot = FakeRobot::new(&robot_ctx);
     let mut n = client_node(&robot_ctx, "/", "watcher");
-    let cmds = collect(n.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable()).unwrap());
+    let cmds = collect(
+        n.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())
+            .unwrap(),
+    );
 
     let mut t = 0u64;
     let mut send = async |frames: u32, skip: bool| {
@@ -158,7 +171,10 @@ async fn silent_sensor_stops_the_robot_and_pauses_the_network() {
             .map(|(_, m)| m.linear.x)
             .collect();
         assert!(!after.is_empty(), "the brain must command a stop");
-        assert!(after.iter().all(|v| *v == 0.0), "stopped while silent: {after:?}");
+        assert!(
+            after.iter().all(|v| *v == 0.0),
+            "stopped while silent: {after:?}"
+        );
     }
     // The sensor returns: driving again.
     let back = Instant::now();
@@ -187,7 +203,10 @@ async fn invalid_readings_are_dropped() {
     let robot_ctx = context(42);
     let robot = FakeRobot::new(&robot_ctx);
     let mut n = client_node(&robot_ctx, "/", "watcher");
-    let cmds = collect(n.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable()).unwrap());
+    let cmds = collect(
+        n.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())
+            .unwrap(),
+    );
     let mut t = 0u64;
     let deadline = Instant::now() + Duration::from_secs(10);
     while cmds.lock().unwrap().is_empty() {
@@ -280,7 +299,10 @@ async fn state_files_round_trip_and_other_shapes_are_refused() {
         .err()
         .expect("a state of another shape must be refused")
         .to_string();
-    assert!(err.contains("brain.state") && err.contains("motor"), "{err}");
+    assert!(
+        err.contains("brain.state") && err.contains("motor"),
+        "{err}"
+    );
     // A corrupt file: also a clear error, nothing silently replaced.
     std::fs::write(&file, b"not a state").unwrap();
     let err = BrainNode::new(&ctx, "/", "brain4", vec![], params(&[&spec]))

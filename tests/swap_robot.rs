@@ -53,21 +53,28 @@ async fn brain_drives_a_stand_in_robot_rewarded_by_the_reward_node() {
     // The stand-in robot: some robot's own driver, with a world behind it
     // so that its readings respond to its motion. It publishes nothing but
     // ranges and colours.
-    let world_cfg = SimulatorParams::load("/", "simulator", &[], &[]).unwrap().world;
+    let world_cfg = SimulatorParams::load("/", "simulator", &[], &[])
+        .unwrap()
+        .world;
     let mut world = World::new(&world_cfg, Scenario::generate(&world_cfg, 3).unwrap(), 1).unwrap();
     let robot_ctx = context(DOMAIN);
     let mut n = client_node(&robot_ctx, "/", "standin_robot");
     let s = qos::sensor_data();
     let us = [
-        n.publisher::<Range>("ultrasonic/left", Range::type_name(), s.clone()).unwrap(),
-        n.publisher::<Range>("ultrasonic/right", Range::type_name(), s.clone()).unwrap(),
+        n.publisher::<Range>("ultrasonic/left", Range::type_name(), s.clone())
+            .unwrap(),
+        n.publisher::<Range>("ultrasonic/right", Range::type_name(), s.clone())
+            .unwrap(),
     ];
     let colour = [
         n.publisher::<ColourReading>("colour/left", ColourReading::type_name(), s.clone())
             .unwrap(),
-        n.publisher::<ColourReading>("colour/right", ColourReading::type_name(), s).unwrap(),
+        n.publisher::<ColourReading>("colour/right", ColourReading::type_name(), s)
+            .unwrap(),
     ];
-    let cmd = n.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable()).unwrap();
+    let cmd = n
+        .subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())
+        .unwrap();
     let rewards = Arc::new(Mutex::new(Vec::new()));
     let r = rewards.clone();
     let reward_sub = n
@@ -153,7 +160,10 @@ async fn brain_drives_a_stand_in_robot_rewarded_by_the_reward_node() {
     assert!(moved > 0.3, "the brain drove the robot {moved} m");
     // The reward node judged every frame, and the brain heard it.
     tokio::time::sleep(Duration::from_millis(200)).await;
-    assert!(rewards.lock().unwrap().len() >= answered, "one reward per frame");
+    assert!(
+        rewards.lock().unwrap().len() >= answered,
+        "one reward per frame"
+    );
     assert!(!dopamine.lock().unwrap().is_empty());
     brain_handle.shutdown();
     let summary = brain_task.await.unwrap().unwrap();

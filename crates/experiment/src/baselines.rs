@@ -4,8 +4,11 @@
 //!   rate is the target intensity difference (turn toward it) plus the
 //!   obstacle proximity difference (turn away), at the brain's forward
 //!   speed, through the brain's own sensor encoding;
-//! - [`QLearning`](crate::qlearning): tabular Q-learning on the same four
-//!   sensors and the same reward signal.
+//! - [`QLearning`](crate::qlearning::QLearning): tabular Q-learning on the
+//!   same four sensors and the same reward signal;
+//! - the spiking network itself with no learning (its initial weights).
+//!
+//! [`run_baselines`] runs all three on the experiment's scenarios.
 
 use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -90,4 +93,47 @@ impl Controller for Braitenberg {
                 );
         Ok(command(w + self.noise, input.range, &self.decoding))
     }
+}
+
+/// Every baseline's parameters (`config/experiment.yaml`, `baselines`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaselinesConfig {
+    /// The hand-wired vehicle.
+    pub braitenberg: BraitenbergConfig,
+    /// Tabular Q-learning.
+    pub qlearning: crate::qlearning::QLearningConfig,
+}
+
+/// Runs the baselines on the same scenarios as the brain: the network
+/// with no learning and the Braitenberg vehicle test only; Q-learning trains
+/// with the brain's budget on the same training scenarios, then tests.
+pub fn run_baselines(
+    setup: &crate::Setup,
+    brain: &snn_nav_brain::BrainConfig,
+    cfg: &BaselinesConfig,
+    seed: u64,
+) -> Result<Vec<crate::ExperimentResult>, ExperimentError> {
+    let mut out = Vec::new();
+    let mut frozen = crate::BrainController::from_brain(
+        snn_nav_brain::Brain::new(brain.clone(), seed)?,
+        "snn-no-learning",
+        0.0,
+    );
+    out.push(crate::run_experiment(setup, &mut frozen, false)?);
+    let mut b = Braitenberg::new(
+        cfg.braitenberg.clone(),
+        brain.encoding.clone(),
+        brain.decoding.clone(),
+        seed,
+    );
+    out.push(crate::run_experiment(setup, &mut b, false)?);
+    let mut q = crate::qlearning::QLearning::new(
+        cfg.qlearning.clone(),
+        brain.encoding.clone(),
+        brain.decoding.clone(),
+        seed,
+    )?;
+    out.push(crate::run_experiment(setup, &mut q, true)?);
+    Ok(out)
 }

@@ -16,6 +16,7 @@
 //! with the controller frozen.
 
 pub mod baselines;
+pub mod qlearning;
 pub mod stats;
 
 use serde::{Deserialize, Serialize};

@@ -4,6 +4,7 @@
 use anyhow::{Context, bail};
 use serde::Deserialize;
 use snn_nav_brain_node::BrainParams;
+use snn_nav_experiment::baselines::BaselinesConfig;
 use snn_nav_experiment::{Protocol, Setup};
 use snn_nav_params::{ParamFile, shipped};
 use snn_nav_simulator_node::SimulatorParams;
@@ -18,6 +19,8 @@ pub struct LauncherParams {
     pub seed: u64,
     /// Obstacles per scenario (overrides `world.obstacles.count`).
     pub obstacles: u32,
+    /// The baselines.
+    pub baselines: BaselinesConfig,
 }
 
 /// All parameters of one experiment.
@@ -78,6 +81,7 @@ impl Configs {
         }
         let launcher: LauncherParams = params.deserialize().context("launcher parameters")?;
         launcher.protocol.validate()?;
+        launcher.baselines.qlearning.validate()?;
         let mut c = Self {
             sim,
             brain,
