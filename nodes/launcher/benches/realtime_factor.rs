@@ -1,0 +1,67 @@
+//! How fast the whole experiment runs, in simulated seconds per wall
+//! second: in-process (world + network + learning, one core) and over DDS
+//! in lockstep (both nodes in one process, loopback). A bench binary, not a
+//! test: `cargo bench -p snn-nav-launcher --bench realtime_factor`.
+//!
+//! Each measurement trains for `SIM_S` simulated seconds (the paper's
+//! protocol with learning on) and is repeated `REPS` times; the median and
+//! the spread are printed. The machine is shared: compare the two figures
+//! of one run, not figures across runs.
+
+use std::time::Instant;
+
+use snn_nav_experiment::{BrainController, run_experiment};
+use snn_nav_launcher::{Configs, dds};
+use snn_nav_ros::DdsScope;
+
+const SIM_S: f64 = 200.0;
+const REPS: usize = 3;
+
+fn configs() -> Configs {
+    let overrides = [
+        format!("launcher:protocol.train.sim_seconds:={SIM_S}"),
+        "launcher:protocol.test.episodes:=0".to_owned(),
+        "launcher:protocol.record.raster_seconds:=0.0".to_owned(),
+    ];
+    Configs::load(&[], &overrides).expect("shipped configs")
+}
+
+fn median(mut v: Vec<f64>) -> (f64, f64, f64) {
+    v.sort_by(f64::total_cmp);
+    (v[v.len() / 2], v[0], v[v.len() - 1])
+}
+
+fn main() {
+    // `cargo bench` passes --bench; `cargo test --benches` passes nothing
+    // useful either: always run, it is short.
+    let c = configs();
+    let mut local = Vec::new();
+    for _ in 0..REPS {
+        let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
+        let t0 = Instant::now();
+        let r = run_experiment(&c.setup(), &mut brain, true).unwrap();
+        local.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
+    }
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .unwrap();
+    let mut over_dds = Vec::new();
+    for k in 0..REPS {
+        let t0 = Instant::now();
+        let r = rt
+            .block_on(dds::run_dds(&c, 90 + k as u16, &DdsScope::Loopback, true))
+            .unwrap();
+        over_dds.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
+    }
+    let (m, lo, hi) = median(local);
+    println!(
+        "in-process experiment: median {m:.0}x real time (min {lo:.0}, max {hi:.0}; {REPS} runs of {SIM_S} simulated s)"
+    );
+    let (m2, lo2, hi2) = median(over_dds);
+    println!(
+        "DDS lockstep experiment: median {m2:.0}x real time (min {lo2:.0}, max {hi2:.0}; node start-up included)"
+    );
+    println!("ratio in-process / DDS: {:.1}", m / m2);
+}
