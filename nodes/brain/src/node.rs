@@ -209,6 +209,7 @@ pub struct BrainNode {
     brain: Brain,
     pubs: Pubs,
     incoming: mpsc::Receiver<In>,
+    rewards: mpsc::Receiver<In>,
     control: mpsc::UnboundedReceiver<BrainControl>,
     throttle: WarnThrottle,
     summary: BrainSummary,
@@ -353,6 +354,9 @@ impl BrainNode {
 
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
         let (tx, incoming) = mpsc::channel(4096);
+        // Rewards have a queue of their own, so that a flood of them cannot
+        // crowd out the sensors.
+        let (reward_tx, rewards) = mpsc::channel(4096);
         let sensor = qos::sensor_data();
         for (side, topic) in [(0usize, "ultrasonic/left"), (1, "ultrasonic/right")] {
             let sub = node.subscription::<Range>(topic, Range::type_name(), sensor.clone())?;
@@ -377,7 +381,7 @@ impl BrainNode {
             });
         }
         let sub = node.subscription::<Reward>("reward", Reward::type_name(), qos::reliable())?;
-        spawn_reader_checked(sub, "reward", tx.clone(), |m: Reward| {
+        spawn_reader_checked(sub, "reward", reward_tx, |m: Reward| {
             if m.reward.is_finite() {
                 Ok(In::Part {
                     stamp: stamp_ns(&m.header),
@@ -417,6 +421,7 @@ impl BrainNode {
                 brain,
                 pubs,
                 incoming,
+                rewards,
                 control,
                 throttle: WarnThrottle::new(Duration::from_secs(1)),
                 summary: BrainSummary::default(),
@@ -599,7 +604,7 @@ impl BrainNode {
             let oldest_wait = pending.values().filter_map(|p| p.first_seen).min();
             let deadline = oldest_wait.map(|t| t + timeout);
             tokio::select! {
-                m = self.incoming.recv() => {
+                m = next_in(&mut self.incoming, &mut self.rewards) => {
                     let Some(m) = m else { return Ok(()) };
                     match m {
                         In::Bad { topic, why } => {
@@ -724,7 +729,7 @@ impl BrainNode {
                         self.publish_cmd(Action::default())?;
                     }
                 }
-                m = self.incoming.recv() => {
+                m = next_in(&mut self.incoming, &mut self.rewards) => {
                     let Some(m) = m else { return Ok(()) };
                     match m {
                         In::Bad { topic, why } => {
@@ -774,6 +779,17 @@ fn describe_missing(p: &Partial, need_reward: bool) -> String {
         m.push("reward".into());
     }
     m.join(", ")
+}
+
+/// The next message from the sensor or the reward queue (sensors first when
+/// both are ready); `None` once both are closed.
+async fn next_in(sensors: &mut mpsc::Receiver<In>, rewards: &mut mpsc::Receiver<In>) -> Option<In> {
+    tokio::select! {
+        biased;
+        Some(m) = sensors.recv() => Some(m),
+        Some(m) = rewards.recv() => Some(m),
+        else => None,
+    }
 }
 
 /// Reads `sub` in its own task; each message is checked by `check` into
