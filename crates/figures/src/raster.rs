@@ -63,6 +63,17 @@ pub(crate) fn build<'a>(
     if record.groups.is_empty() {
         return Err(format!("the {phase} spike raster has no neuron groups"));
     }
+    // Rows index a table: refuse absurd blocks rather than allocate them.
+    const MAX_ROWS: u32 = 1 << 22;
+    let total = record.groups.iter().try_fold(0u32, |n, g| {
+        g.start.checked_add(g.len).filter(|&e| e <= MAX_ROWS)?;
+        n.checked_add(g.len).filter(|&n| n <= MAX_ROWS)
+    });
+    if total.is_none() {
+        return Err(format!(
+            "the {phase} spike raster's neuron groups exceed {MAX_ROWS} rows"
+        ));
+    }
     // Without weight groups to say which are motor, take the paper's names
     // (ML, MR: a capital M then a capital letter).
     let is_motor = |name: &str| {
@@ -95,13 +106,18 @@ pub(crate) fn build<'a>(
         b.at = at;
         at += b.len;
     }
-    let t0 = record.t0;
+    let t0 = if record.t0.is_finite() {
+        record.t0
+    } else {
+        0.0
+    };
     let last = record
         .spikes
         .iter()
         .map(|s| f64::from(s.0) * 1e-3)
+        .filter(|t| t.is_finite())
         .fold(0.0, f64::max);
-    let dur = if record.duration > 0.0 {
+    let dur = if record.duration.is_finite() && record.duration > 0.0 {
         record.duration
     } else {
         last.max(1e-3)

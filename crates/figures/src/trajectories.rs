@@ -327,6 +327,7 @@ impl Trajectories<'_> {
         let path: Vec<(f64, f64)> = ep
             .trajectory
             .iter()
+            .filter(|p| p[0].is_finite() && p[1].is_finite())
             .map(|p| (f64::from(p[0]), f64::from(p[1])))
             .collect();
         chart.draw_series(std::iter::once(PathElement::new(

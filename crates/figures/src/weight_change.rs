@@ -68,8 +68,8 @@ pub(crate) fn build<'a>(
             let (bp, bq) = (block(p, &b.pre_groups)?, block(q, &b.post_groups)?);
             let mut sum = 0.0;
             let mut count = 0usize;
-            for i in bp.start..(bp.start + bp.len).min(b.pre) {
-                for j in bq.start..(bq.start + bq.len).min(b.post) {
+            for i in bp.start..bp.start.saturating_add(bp.len).min(b.pre) {
+                for j in bq.start..bq.start.saturating_add(bq.len).min(b.post) {
                     let v = dw[(i * b.post + j) as usize];
                     if v.is_finite() {
                         sum += v;

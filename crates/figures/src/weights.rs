@@ -70,8 +70,13 @@ pub(crate) fn build(train: &PhaseResult, controller: &str) -> Result<Weights, St
     // From 0 (or below), as Figure 9, a little below so a trace at 0 shows.
     let y0 = lo.min(0.0) - 0.02 * span;
     let y = (y0, hi + 0.05 * span);
-    let t_last = train.weights.iter().map(|s| s.t).fold(0.0, f64::max);
-    let t_max = train.sim_seconds.max(t_last).max(1e-3);
+    let t_max = train
+        .weights
+        .iter()
+        .map(|s| s.t)
+        .chain([train.sim_seconds])
+        .filter(|t| t.is_finite())
+        .fold(1e-3, f64::max);
     Ok(Weights {
         heading: format!(
             "Mean synaptic weight per sensor->motor group during training, {controller}"

@@ -385,6 +385,35 @@ fn a_world_that_does_not_match_is_said_not_drawn() {
 }
 
 #[test]
+fn odd_values_do_not_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut r = synthetic();
+    r.train.sim_seconds = f64::NAN;
+    r.train.weights[2].groups[0].2 = f64::INFINITY;
+    r.train.episodes[0].trajectory[3] = [f32::NAN, f32::INFINITY, 0.0];
+    r.train.episodes[1].scenario_seed = None;
+    let raster = r.train.raster.as_mut().unwrap();
+    raster.duration = f64::INFINITY;
+    raster.dropped = 12;
+    raster.spikes.push((5.0, 999));
+    let change = r.train.first_reward.as_mut().unwrap();
+    change.after.w[0] = f64::NAN;
+    change.before.pre_groups[0].start = u32::MAX;
+    r.test.raster.as_mut().unwrap().groups[0].start = u32::MAX;
+    let outcomes = write_figures(&r, &world(), dir.path()).unwrap();
+    let skipped: Vec<&str> = outcomes
+        .iter()
+        .filter(|o| matches!(o, FigureOutcome::Skipped { .. }))
+        .map(|o| o.name())
+        .collect();
+    assert_eq!(skipped, ["raster_test"]);
+    let FigureOutcome::Written { svg, .. } = &outcomes[0] else {
+        panic!()
+    };
+    assert!(svg_text(svg).contains("no scenario seed"));
+}
+
+#[test]
 fn an_unwritable_output_dir_is_named() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("not-a-dir");
