@@ -1,6 +1,7 @@
 //! `snn-nav`: the project's command line.
 
 mod experiment;
+mod figures;
 mod probe;
 mod run;
 mod sweep;
@@ -24,6 +25,8 @@ enum Command {
     /// nodes in one process over DDS; prints the results table and writes
     /// results and figures.
     Run(run::RunArgs),
+    /// The experiment's figures (PNG and SVG) from `experiment --json`.
+    Figures(figures::FiguresArgs),
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
@@ -39,6 +42,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(args) => run::run(args, &mut std::io::stdout().lock()),
+        Command::Figures(args) => figures::run(args, &mut std::io::stdout().lock()),
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
         Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
         Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),
