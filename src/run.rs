@@ -99,5 +99,20 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
     });
     report::write_results(&args.out, &json, &all)?;
     writeln!(out, "results: {}", args.out.join("results.json").display())?;
+    if !args.no_figures {
+        let dir = args.out.join("figures");
+        let outcomes = snn_nav_figures::write_figures(&all[0], &c.sim.world, &dir)?;
+        let written = snn_nav_figures::written_paths(&outcomes).len() / 2;
+        writeln!(
+            out,
+            "figures: {} ({written} figures, PNG and SVG)",
+            dir.display()
+        )?;
+        for o in &outcomes {
+            if let snn_nav_figures::FigureOutcome::Skipped { name, reason } = o {
+                writeln!(out, "  skipped {name}: {reason}")?;
+            }
+        }
+    }
     Ok(())
 }
