@@ -16,6 +16,10 @@ simulator:
     cmd_vel_type: twist             # twist (e-puck, TurtleBot3 drivers) or twist_stamped (Jazzy diff_drive_controller)
     publish_clock: true             # bool, publish /clock (simulated time)
     noise_seed: 7                   # seed of the sensor noise generators
+    faults:                         # fault injection for robustness experiments (all off by default)
+      sensor_drop: 0.0              # 1, probability that each sensor message of a frame is not published
+      sensor_delay: 0               # control periods, age of the published readings (sensing latency)
+      seed: 11                      # seed of the loss draws
     frames:                         # REP-105 frame ids
       odom: odom
       base: base_link

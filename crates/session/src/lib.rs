@@ -57,6 +57,9 @@ pub enum SessionError {
     /// A replayed scenario set is empty.
     #[error("the scenario set is empty")]
     EmptyScenarioSet,
+    /// The fault config is invalid.
+    #[error("{0}")]
+    Faults(String),
 }
 
 /// Where each episode's scenario comes from.
@@ -128,6 +131,8 @@ pub struct Frame {
     pub reward: Reward,
     /// Set when the period that ended with this frame ended the episode.
     pub terminal: Option<Outcome>,
+    /// Sensor messages of this frame that are lost (fault injection).
+    pub lost: Lost,
 }
 
 /// What happened to the episode sequence during an [`Session::apply`].
@@ -195,7 +200,47 @@ pub struct SessionConfig {
     /// Seed of the sensor-noise generators (episode `i` uses
     /// `episode_seed(noise_seed, i)`).
     pub noise_seed: u64,
+    /// Faults injected into the sensor stream (none by default).
+    #[serde(default)]
+    pub faults: FaultConfig,
 }
+
+/// Faults injected between the world and the controller, for robustness
+/// experiments: lost sensor messages and stale readings.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultConfig {
+    /// Probability in [0, 1) that each of a frame's four sensor messages
+    /// is lost (independently; the simulator node does not publish it).
+    pub sensor_drop: f64,
+    /// Readings are this many control periods old (a sensing latency).
+    pub sensor_delay: u32,
+    /// Seed of the loss draws.
+    pub seed: u64,
+}
+
+impl FaultConfig {
+    /// Checks the values.
+    pub fn validate(&self) -> Result<(), SessionError> {
+        if !(self.sensor_drop.is_finite() && (0.0..1.0).contains(&self.sensor_drop)) {
+            return Err(SessionError::Faults(format!(
+                "faults.sensor_drop must be in [0, 1), got {}",
+                self.sensor_drop
+            )));
+        }
+        if self.sensor_delay > 1000 {
+            return Err(SessionError::Faults(format!(
+                "faults.sensor_delay must be at most 1000 periods, got {}",
+                self.sensor_delay
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Which of a frame's sensor messages are lost: ultrasonic left, right,
+/// colour left, right.
+pub type Lost = [bool; 4];
 
 /// The episode sequence over one world.
 pub struct Session {
@@ -213,6 +258,19 @@ pub struct Session {
     terminal: Option<Outcome>,
     finished: bool,
     budget_end: Option<u64>,
+    faults: FaultConfig,
+    fault_rng: u64,
+    history: std::collections::VecDeque<SensorReadings>,
+    cached: Option<Frame>,
+}
+
+/// One draw in [0, 1) from a SplitMix64 state (the loss draws).
+fn next_unit(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 impl Session {
@@ -239,6 +297,7 @@ impl Session {
         {
             return Err(SessionError::EmptyScenarioSet);
         }
+        cfg.faults.validate()?;
         let judge = GroundTruthJudge::new(reward_cfg)?;
         let (scenario, scenario_seed) = Self::scenario_for(&world_cfg, &source, 0)?;
         let world = World::new(
@@ -261,6 +320,10 @@ impl Session {
             terminal: None,
             finished: false,
             budget_end: None,
+            fault_rng: cfg.faults.seed,
+            faults: cfg.faults.clone(),
+            history: std::collections::VecDeque::new(),
+            cached: None,
         };
         let started = s.started_event();
         s.judge.reset();
@@ -312,22 +375,47 @@ impl Session {
     }
 
     /// The current frame, or `None` once the last episode has ended.
+    ///
+    /// The frame of a period is computed once (sensor noise and fault draws
+    /// included): asking again before [`Session::apply`] gives the same.
     pub fn frame(&mut self) -> Option<Frame> {
         if self.finished {
             return None;
         }
+        if let Some(f) = &self.cached
+            && f.time_steps == self.time_steps
+        {
+            return Some(f.clone());
+        }
         let (v, w) = self.world.body_twist();
-        Some(Frame {
+        let now = self.world.sense();
+        // Sensing latency: the readings of `sensor_delay` periods ago (the
+        // oldest available at an episode's start).
+        self.history.push_back(now);
+        while self.history.len() > self.faults.sensor_delay as usize + 1 {
+            self.history.pop_front();
+        }
+        let readings = *self.history.front().expect("just pushed");
+        let mut lost = [false; 4];
+        if self.faults.sensor_drop > 0.0 {
+            for l in &mut lost {
+                *l = next_unit(&mut self.fault_rng) < self.faults.sensor_drop;
+            }
+        }
+        let f = Frame {
             time_steps: self.time_steps,
             time_ns: self.time_steps * self.dt_ns,
             episode: self.episode,
-            readings: self.world.sense(),
+            readings,
             pose: self.world.pose(),
             twist: (v, w),
             ground_truth: self.world.ground_truth(),
             reward: self.reward,
             terminal: self.terminal,
-        })
+            lost,
+        };
+        self.cached = Some(f.clone());
+        Some(f)
     }
 
     /// Applies `cmd` and advances one control period (see the crate docs).

@@ -2,7 +2,7 @@
 
 use snn_nav_params::{ParamFile, shipped};
 use snn_nav_reward::{Cause, RewardConfig};
-use snn_nav_session::{Command, Event, ScenarioSource, Session, SessionConfig};
+use snn_nav_session::{Command, Event, FaultConfig, ScenarioSource, Session, SessionConfig};
 use snn_nav_world::{Outcome, ScenarioSet, WorldConfig};
 
 fn configs() -> (WorldConfig, RewardConfig) {
@@ -17,10 +17,15 @@ fn configs() -> (WorldConfig, RewardConfig) {
 }
 
 fn session(source: ScenarioSource) -> (Session, Event) {
+    session_with(source, FaultConfig::default())
+}
+
+fn session_with(source: ScenarioSource, faults: FaultConfig) -> (Session, Event) {
     let (w, r) = configs();
     let cfg = SessionConfig {
         control_period: 0.01,
         noise_seed: 3,
+        faults,
     };
     Session::new(w, r, &cfg, source).unwrap()
 }
@@ -161,4 +166,69 @@ fn refused_command_stops_the_robot_and_is_reported() {
         })
         .unwrap();
     assert!(r.clamped);
+}
+
+#[test]
+fn frames_are_computed_once_per_period() {
+    let (mut s, _) = session(ScenarioSource::Generated {
+        seed: 4,
+        episodes: Some(1),
+    });
+    let a = s.frame().unwrap();
+    let b = s.frame().unwrap();
+    assert_eq!(a.time_ns, b.time_ns);
+    assert_eq!(a.readings, b.readings);
+}
+
+#[test]
+fn injected_losses_and_delays() {
+    let faults = FaultConfig {
+        sensor_drop: 0.3,
+        sensor_delay: 3,
+        seed: 9,
+    };
+    let source = || ScenarioSource::Generated {
+        seed: 6,
+        episodes: Some(1),
+    };
+    let (mut faulty, _) = session_with(source(), faults);
+    let (mut clean, _) = session(source());
+    let mut lost = 0usize;
+    let mut clean_frames = Vec::new();
+    for k in 0..2000 {
+        let f = faulty.frame().unwrap();
+        let c = clean.frame().unwrap();
+        lost += f.lost.iter().filter(|l| **l).count();
+        clean_frames.push(c.readings);
+        if k >= 3 {
+            // The faulty session reports what the clean one saw 3 periods ago.
+            assert_eq!(f.readings, clean_frames[k - 3], "period {k}");
+        }
+        let cmd = Command::Twist {
+            linear: 0.1,
+            angular: 0.3,
+        };
+        faulty.apply(cmd).unwrap();
+        clean.apply(cmd).unwrap();
+        if faulty.finished() {
+            break;
+        }
+    }
+    let rate = lost as f64 / (4.0 * clean_frames.len() as f64);
+    assert!((rate - 0.3).abs() < 0.03, "loss rate {rate}");
+    let bad = FaultConfig {
+        sensor_drop: 1.0,
+        ..FaultConfig::default()
+    };
+    let (w, r) = configs();
+    let cfg = SessionConfig {
+        control_period: 0.01,
+        noise_seed: 3,
+        faults: bad,
+    };
+    let err = Session::new(w, r, &cfg, source())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("faults.sensor_drop"), "{err}");
 }

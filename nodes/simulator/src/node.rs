@@ -373,25 +373,30 @@ impl SimulatorNode {
         let us_frames = [&p.frames.ultrasonic_left, &p.frames.ultrasonic_right];
         let colour_frames = [&p.frames.colour_left, &p.frames.colour_right];
         for side in [LEFT, RIGHT] {
-            self.pubs.us[side].send(
-                "ultrasonic",
-                convert::range(
-                    ns,
-                    us_frames[side],
-                    &f.readings.ultrasonic[side],
-                    w.ultrasonic.noise_std,
-                ),
-            )?;
-            self.pubs.colour[side].send(
-                "colour",
-                convert::colour(
-                    ns,
-                    colour_frames[side],
-                    &f.readings.colour[side],
-                    w.colour.field_of_view,
-                    w.colour.max_range,
-                ),
-            )?;
+            // A lost message (fault injection) is simply not published.
+            if !f.lost[side] {
+                self.pubs.us[side].send(
+                    "ultrasonic",
+                    convert::range(
+                        ns,
+                        us_frames[side],
+                        &f.readings.ultrasonic[side],
+                        w.ultrasonic.noise_std,
+                    ),
+                )?;
+            }
+            if !f.lost[2 + side] {
+                self.pubs.colour[side].send(
+                    "colour",
+                    convert::colour(
+                        ns,
+                        colour_frames[side],
+                        &f.readings.colour[side],
+                        w.colour.field_of_view,
+                        w.colour.max_range,
+                    ),
+                )?;
+            }
         }
         Ok(())
     }

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 use snn_nav_params::{ParamError, ParamFile, Params};
 use snn_nav_reward::RewardConfig;
-use snn_nav_session::SessionConfig;
+use snn_nav_session::{FaultConfig, SessionConfig};
 use snn_nav_world::WorldConfig;
 
 /// How simulated time relates to the wall clock.
@@ -88,6 +88,8 @@ pub struct SimulatorParams {
     pub episodes: EpisodeParams,
     /// Seed of the sensor noise.
     pub noise_seed: u64,
+    /// Faults injected into the published sensor stream (robustness tests).
+    pub faults: FaultConfig,
     /// The ground-truth reward rule.
     pub reward: RewardConfig,
     /// The world.
@@ -172,6 +174,7 @@ impl SimulatorParams {
         SessionConfig {
             control_period: self.control_period,
             noise_seed: self.noise_seed,
+            faults: self.faults.clone(),
         }
     }
 }
