@@ -29,6 +29,9 @@ pub struct RunArgs {
     /// addresses separated by commas.
     #[arg(long)]
     pub dds_interfaces: Option<String>,
+    /// ROS namespace of the nodes (several robots can share a domain).
+    #[arg(long, default_value = "/")]
+    pub namespace: String,
     /// Skip the figures.
     #[arg(long)]
     pub no_figures: bool,
@@ -62,7 +65,12 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
             "widened interfaces"
         }
     )?;
-    let result = rt.block_on(dds::run_dds(&c, domain, &scope, args.quiet))?;
+    let place = dds::Placement {
+        domain,
+        scope: scope.clone(),
+        namespace: args.namespace.clone(),
+    };
+    let result = rt.block_on(dds::run_dds(&c, &place, args.quiet))?;
     let wall = t0.elapsed().as_secs_f64();
     let sim = result.train.sim_seconds + result.test.sim_seconds;
     report::print_result(out, &result)?;

@@ -3,7 +3,6 @@
 
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::{Configs, dds};
-use snn_nav_ros::DdsScope;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn dds_lockstep_and_in_process_give_the_same_episodes() {
@@ -14,7 +13,7 @@ async fn dds_lockstep_and_in_process_give_the_same_episodes() {
         "launcher:seed:=5".into(),
     ];
     let c = Configs::load(&[], &overrides).unwrap();
-    let dds = dds::run_dds(&c, 31, &DdsScope::Loopback, true)
+    let dds = dds::run_dds(&c, &dds::Placement::loopback(31), true)
         .await
         .unwrap();
     let mut brain = BrainController::new(

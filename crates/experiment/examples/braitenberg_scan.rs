@@ -25,6 +25,7 @@ fn main() {
         session: snn_nav_session::SessionConfig {
             control_period: 0.01,
             noise_seed: 7,
+            faults: Default::default(),
         },
         protocol: Protocol {
             train: TrainProtocol {

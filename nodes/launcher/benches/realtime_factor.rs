@@ -12,7 +12,6 @@ use std::time::Instant;
 
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::{Configs, dds};
-use snn_nav_ros::DdsScope;
 
 const SIM_S: f64 = 200.0;
 const REPS: usize = 3;
@@ -51,7 +50,7 @@ fn main() {
     for k in 0..REPS {
         let t0 = Instant::now();
         let r = rt
-            .block_on(dds::run_dds(&c, 90 + k as u16, &DdsScope::Loopback, true))
+            .block_on(dds::run_dds(&c, &dds::Placement::loopback(90 + k as u16), true))
             .unwrap();
         over_dds.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
     }

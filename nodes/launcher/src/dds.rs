@@ -23,6 +23,7 @@ use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::{DdsScope, RosNode, dds, qos};
 use snn_nav_session::ScenarioSource;
 use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode, TimeMode};
@@ -65,8 +66,44 @@ pub struct Running {
     _launcher: RosNode,
 }
 
-/// Brings up the two nodes and the launcher's listener on `domain`.
-pub async fn start(c: &Configs, domain: u16, scope: &DdsScope) -> anyhow::Result<Running> {
+/// Where the launcher puts its robot: a DDS domain, the interfaces DDS may
+/// use, and a namespace (`/` or `/robot1`) so that several robots can
+/// share one domain.
+#[derive(Debug, Clone)]
+pub struct Placement {
+    /// DDS domain.
+    pub domain: u16,
+    /// Interfaces.
+    pub scope: DdsScope,
+    /// ROS namespace of all three nodes.
+    pub namespace: String,
+}
+
+impl Placement {
+    /// Root namespace on loopback.
+    pub fn loopback(domain: u16) -> Self {
+        Self {
+            domain,
+            scope: DdsScope::Loopback,
+            namespace: "/".into(),
+        }
+    }
+
+    /// The remap rules that keep a namespaced robot to itself: `/clock` is
+    /// global in ROS 2, so a namespaced simulator publishes `clock` in its
+    /// namespace instead.
+    fn remaps(&self) -> Vec<RemapRule> {
+        if self.namespace == "/" {
+            Vec::new()
+        } else {
+            vec![RemapRule::parse("/clock:=clock").expect("valid rule")]
+        }
+    }
+}
+
+/// Brings up the two nodes and the launcher's listener.
+pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
+    let (domain, scope, ns) = (place.domain, &place.scope, place.namespace.as_str());
     let mut sim_p = c.sim.clone();
     sim_p.time_mode = TimeMode::Lockstep;
     sim_p.episodes.autostart = false;
@@ -80,10 +117,10 @@ pub async fn start(c: &Configs, domain: u16, scope: &DdsScope) -> anyhow::Result
     let sim_ctx = dds::context(domain, scope)?;
     let brain_ctx = dds::context(domain, scope)?;
     let own_ctx = dds::context(domain, scope)?;
-    let (sim, sim_handle) = SimulatorNode::new(&sim_ctx, "/", "simulator", vec![], sim_p)?;
-    let (brain, brain_handle) = BrainNode::new(&brain_ctx, "/", "brain", vec![], brain_p)?;
+    let (sim, sim_handle) = SimulatorNode::new(&sim_ctx, ns, "simulator", place.remaps(), sim_p)?;
+    let (brain, brain_handle) = BrainNode::new(&brain_ctx, ns, "brain", place.remaps(), brain_p)?;
 
-    let mut me = RosNode::new(&own_ctx, "/", "launcher", vec![], NodeOptions::new())?;
+    let mut me = RosNode::new(&own_ctx, ns, "launcher", place.remaps(), NodeOptions::new())?;
     let (tx, mut rx) = mpsc::channel::<Msg>(65_536);
     let events =
         me.subscription::<EpisodeEvent>("episode", EpisodeEvent::type_name(), qos::events())?;
@@ -384,12 +421,11 @@ impl Running {
 /// The whole experiment over DDS.
 pub async fn run_dds(
     c: &Configs,
-    domain: u16,
-    scope: &DdsScope,
+    place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
     let p = &c.launcher.protocol;
-    let mut r = start(c, domain, scope).await?;
+    let mut r = start(c, place).await?;
     r.phase(
         Phase::Train,
         ScenarioSource::Generated {
