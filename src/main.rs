@@ -27,6 +27,17 @@ enum Command {
     Run(run::RunArgs),
     /// The experiment's figures (PNG and SVG) from `experiment --json`.
     Figures(figures::FiguresArgs),
+    /// Run one node as this process: `snn-nav node simulator|brain|reward
+    /// [--dds-interfaces ...] [--ros-args ...]` (the same as the
+    /// `snn-nav-simulator`, `snn-nav-brain` and `snn-nav-reward` binaries).
+    Node {
+        /// Which node.
+        #[arg(value_parser = ["simulator", "brain", "reward"])]
+        which: String,
+        /// Its arguments, `--ros-args` included.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
@@ -43,6 +54,11 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Run(args) => run::run(args, &mut std::io::stdout().lock()),
         Command::Figures(args) => figures::run(args, &mut std::io::stdout().lock()),
+        Command::Node { which, args } => match which.as_str() {
+            "simulator" => snn_nav_simulator_node::process::run_process(args.clone()),
+            "brain" => snn_nav_brain_node::process::run_process(args.clone()),
+            _ => snn_nav_reward_node::process::run_process(args.clone()),
+        },
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
         Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
         Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),

@@ -6,6 +6,7 @@
 
 pub mod node;
 pub mod params;
+pub mod process;
 
 pub use node::{BrainControl, BrainHandle, BrainNode, BrainNodeError, BrainSummary};
 pub use params::{BrainParams, BrainTimeMode};

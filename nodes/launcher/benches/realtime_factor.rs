@@ -50,7 +50,11 @@ fn main() {
     for k in 0..REPS {
         let t0 = Instant::now();
         let r = rt
-            .block_on(dds::run_dds(&c, &dds::Placement::loopback(90 + k as u16), true))
+            .block_on(dds::run_dds(
+                &c,
+                &dds::Placement::loopback(90 + k as u16),
+                true,
+            ))
             .unwrap();
         over_dds.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
     }

@@ -22,8 +22,8 @@ use snn_nav_experiment::{EpisodeRecord, ExperimentResult, GroupMeans, PhaseResul
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
 use snn_nav_msgs::nav_msgs::Odometry;
-use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::names::RemapRule;
+use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{DdsScope, RosNode, dds, qos};
 use snn_nav_session::ScenarioSource;
 use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode, TimeMode};

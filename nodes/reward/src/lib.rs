@@ -12,5 +12,6 @@
 //! `config/reward.yaml`.
 
 pub mod node;
+pub mod process;
 
 pub use node::{RewardNode, RewardNodeError, RewardParams};

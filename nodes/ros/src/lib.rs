@@ -17,6 +17,7 @@ pub mod dds;
 pub mod logging;
 pub mod names;
 pub mod node;
+pub mod process;
 pub mod publish;
 pub mod qos;
 pub mod reader;

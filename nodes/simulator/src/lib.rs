@@ -9,6 +9,7 @@
 pub mod convert;
 pub mod node;
 pub mod params;
+pub mod process;
 
 pub use node::{
     Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorStatus, SimulatorSummary,

@@ -1,0 +1,27 @@
+//! The brain node as an operating-system process (`snn-nav-brain`, and
+//! `snn-nav node brain`). SIGINT and SIGTERM stop it cleanly: it saves its
+//! state file and a last checkpoint first.
+
+use anyhow::Context as _;
+use snn_nav_ros::process::NodeProcess;
+
+use crate::{BrainNode, BrainParams};
+
+/// Runs the node with command-line `args` (without the program name) until
+/// SIGINT or SIGTERM.
+pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
+    let p = NodeProcess::from_args("snn-nav-brain", "brain", args)?;
+    let params = BrainParams::load(&p.namespace, &p.name, &p.ros.params_files, &p.ros.params)?;
+    NodeProcess::runtime()?.block_on(async move {
+        let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
+        let (node, handle) =
+            BrainNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
+        tokio::spawn(async move {
+            snn_nav_ros::signals::shutdown().await;
+            handle.shutdown();
+        });
+        let summary = node.run().await.context("brain")?;
+        tracing::info!(?summary, "brain stopped");
+        anyhow::Ok(())
+    })
+}

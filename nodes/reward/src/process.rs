@@ -1,0 +1,19 @@
+//! The reward node as an operating-system process (`snn-nav-reward`, and
+//! `snn-nav node reward`).
+
+use snn_nav_ros::process::NodeProcess;
+
+use crate::{RewardNode, RewardParams};
+
+/// Runs the node with command-line `args` (without the program name) until
+/// SIGINT or SIGTERM.
+pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
+    let p = NodeProcess::from_args("snn-nav-reward", "reward", args)?;
+    let params = RewardParams::load(&p.namespace, &p.name, &p.ros.params_files, &p.ros.params)?;
+    NodeProcess::runtime()?.block_on(async move {
+        let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
+        let node = RewardNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
+        node.run(snn_nav_ros::signals::shutdown()).await?;
+        anyhow::Ok(())
+    })
+}

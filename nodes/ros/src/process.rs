@@ -1,0 +1,86 @@
+//! A node as an operating-system process: its command line
+//! (`--dds-interfaces`, then `--ros-args ...` as `ros2 run` passes them),
+//! logging, the DDS domain and scope, and a runtime.
+
+use clap::Parser;
+
+use crate::args::{ArgsError, RosArgs};
+use crate::dds::{DdsError, DdsScope, domain_id_from_env};
+
+/// Why a node process could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum ProcessError {
+    /// The ROS arguments are malformed.
+    #[error(transparent)]
+    Args(#[from] ArgsError),
+    /// The domain or interface scope is malformed.
+    #[error(transparent)]
+    Dds(#[from] DdsError),
+    /// The program's own options are malformed (or help was asked for).
+    #[error("{0}")]
+    Cli(String),
+    /// The runtime could not start.
+    #[error("cannot start the runtime: {0}")]
+    Runtime(#[from] std::io::Error),
+}
+
+#[derive(Parser, Debug)]
+#[command(
+    version,
+    about = "An snn-nav ROS 2 node. ROS arguments follow --ros-args."
+)]
+struct Cli {
+    /// Interfaces DDS may use: `loopback` (default), `all`, or local IP
+    /// addresses separated by commas. Also read from SNN_NAV_DDS_INTERFACES.
+    #[arg(long)]
+    dds_interfaces: Option<String>,
+}
+
+/// A node process's settings.
+#[derive(Debug, Clone)]
+pub struct NodeProcess {
+    /// The `--ros-args` part.
+    pub ros: RosArgs,
+    /// Interfaces DDS may use.
+    pub scope: DdsScope,
+    /// `ROS_DOMAIN_ID`.
+    pub domain: u16,
+    /// `__ns`, or `/`.
+    pub namespace: String,
+    /// `__node`, or the default name.
+    pub name: String,
+}
+
+impl NodeProcess {
+    /// Parses `args` (without the program name) for the node whose default
+    /// name is `default_name`, and starts logging.
+    pub fn from_args(
+        program: &str,
+        default_name: &str,
+        args: impl IntoIterator<Item = String>,
+    ) -> Result<Self, ProcessError> {
+        let (ros, rest) = RosArgs::split(args)?;
+        let cli = Cli::try_parse_from(std::iter::once(program.to_owned()).chain(rest))
+            .map_err(|e| ProcessError::Cli(e.to_string()))?;
+        crate::logging::init(ros.log_level.as_deref());
+        let scope = match &cli.dds_interfaces {
+            Some(s) => DdsScope::parse(s)?,
+            None => DdsScope::from_env()?,
+        };
+        Ok(Self {
+            namespace: ros.namespace.clone().unwrap_or_else(|| "/".into()),
+            name: ros.node_name.clone().unwrap_or_else(|| default_name.into()),
+            domain: domain_id_from_env()?,
+            scope,
+            ros,
+        })
+    }
+
+    /// A runtime for the node: two worker threads, timers and I/O.
+    pub fn runtime() -> Result<tokio::runtime::Runtime, ProcessError> {
+        Ok(tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()?)
+    }
+}

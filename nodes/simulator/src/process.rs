@@ -1,0 +1,26 @@
+//! The simulator node as an operating-system process (`snn-nav-simulator`,
+//! and `snn-nav node simulator`).
+
+use anyhow::Context as _;
+use snn_nav_ros::process::NodeProcess;
+
+use crate::{Control, SimulatorNode, SimulatorParams};
+
+/// Runs the node with command-line `args` (without the program name) until
+/// SIGINT or SIGTERM.
+pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
+    let p = NodeProcess::from_args("snn-nav-simulator", "simulator", args)?;
+    let params = SimulatorParams::load(&p.namespace, &p.name, &p.ros.params_files, &p.ros.params)?;
+    NodeProcess::runtime()?.block_on(async move {
+        let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
+        let (node, handle) =
+            SimulatorNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
+        tokio::spawn(async move {
+            snn_nav_ros::signals::shutdown().await;
+            handle.send(Control::Shutdown);
+        });
+        let summary = node.run().await.context("simulator")?;
+        tracing::info!(?summary, "simulator stopped");
+        anyhow::Ok(())
+    })
+}
