@@ -50,7 +50,10 @@ fn signal(p: &Running, sig: &str) {
 async fn until(what: &str, limit: Duration, f: impl Fn() -> bool) -> Duration {
     let t0 = Instant::now();
     while !f() {
-        assert!(t0.elapsed() < limit, "timed out after {limit:?} waiting for {what}");
+        assert!(
+            t0.elapsed() < limit,
+            "timed out after {limit:?} waiting for {what}"
+        );
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     t0.elapsed()
@@ -108,7 +111,12 @@ async fn nodes_survive_crashes_and_restarts() {
 
     let mut sim = node("simulator", &sim_args);
     let mut brain = node("brain", &brain_args);
-    until("the brain to drive the robot", Duration::from_secs(30), moving).await;
+    until(
+        "the brain to drive the robot",
+        Duration::from_secs(30),
+        moving,
+    )
+    .await;
     until("a checkpoint", Duration::from_secs(10), || {
         std::fs::read_dir(&ckpt).is_ok_and(|d| d.count() > 0)
     })
@@ -117,28 +125,50 @@ async fn nodes_survive_crashes_and_restarts() {
     // 1. Kill the brain: the watchdog stops the robot, and it stays stopped.
     signal(&brain, "-KILL");
     brain.wait();
-    let stopped_after = until("the watchdog to stop the robot", Duration::from_secs(5), || {
-        let (t, v) = *speed.lock().unwrap();
-        t.elapsed() < Duration::from_millis(200) && v == 0.0
-    })
+    let stopped_after = until(
+        "the watchdog to stop the robot",
+        Duration::from_secs(5),
+        || {
+            let (t, v) = *speed.lock().unwrap();
+            t.elapsed() < Duration::from_millis(200) && v == 0.0
+        },
+    )
     .await;
     tokio::time::sleep(Duration::from_millis(700)).await;
-    assert_eq!(speed.lock().unwrap().1, 0.0, "stays stopped without a brain");
+    assert_eq!(
+        speed.lock().unwrap().1,
+        0.0,
+        "stays stopped without a brain"
+    );
     eprintln!("robot stopped {stopped_after:?} after the brain was killed");
     // Restart: it resumes from the last checkpoint and drives again.
     let mut brain = node("brain", &brain_args);
-    until("the restarted brain to drive", Duration::from_secs(30), moving).await;
+    until(
+        "the restarted brain to drive",
+        Duration::from_secs(30),
+        moving,
+    )
+    .await;
 
     // 2. Kill the simulator: the brain commands no motion while it is gone.
     signal(&sim, "-KILL");
     sim.wait();
-    until("the brain to stop commanding", Duration::from_secs(5), || {
-        let (t, v) = *commanded.lock().unwrap();
-        t.elapsed() < Duration::from_millis(200) && v == 0.0
-    })
+    until(
+        "the brain to stop commanding",
+        Duration::from_secs(5),
+        || {
+            let (t, v) = *commanded.lock().unwrap();
+            t.elapsed() < Duration::from_millis(200) && v == 0.0
+        },
+    )
     .await;
     let sim = node("simulator", &sim_args);
-    until("the brain to drive the new simulator", Duration::from_secs(30), moving).await;
+    until(
+        "the brain to drive the new simulator",
+        Duration::from_secs(30),
+        moving,
+    )
+    .await;
 
     // 3. SIGTERM: a clean stop that saves the state file.
     signal(&brain, "-TERM");

@@ -252,9 +252,14 @@ impl Progress {
 }
 
 impl Running {
+    /// The simulator's handle (its status: simulated time, episodes).
+    pub fn simulator(&self) -> &SimulatorHandle {
+        &self.sim
+    }
+
     /// Runs one phase to its end: `budget_s` of training, or `episodes`
     /// testing episodes.
-    async fn phase(
+    pub async fn phase(
         &mut self,
         phase: Phase,
         source: ScenarioSource,
@@ -336,7 +341,7 @@ impl Running {
     }
 
     /// The phase's results as heard on the topics.
-    fn results(&self, label: &str) -> PhaseResult {
+    pub fn results(&self, label: &str) -> PhaseResult {
         let h = self.heard.lock().expect("listener lock");
         let mut episodes: Vec<(u64, u64, EpisodeRecord)> = Vec::new();
         let mut open: Option<(u64, u32)> = None;
