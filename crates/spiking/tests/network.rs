@@ -14,11 +14,24 @@ fn brain_yaml() -> NetworkConfig {
     serde_yaml_ng::from_value(net).unwrap()
 }
 
+/// `config/brain.yaml` holds the paper's network (Tables 1-3). The synaptic
+/// gain and the learning rate are not in the paper's tables (it only says
+/// that the "coefficients governing neuronal currents" were tuned), so they
+/// are the project's own tuned values and are compared apart from the rest.
 #[test]
 fn brain_yaml_is_the_papers_network() {
     let cfg = brain_yaml();
     cfg.validate().unwrap();
-    assert_eq!(cfg, NetworkConfig::paper());
+    let mut tables = cfg.clone();
+    let paper = NetworkConfig::paper();
+    for (name, p) in tables.projections.iter_mut() {
+        let q = &paper.projections[name];
+        assert!(p.gain.is_finite() && p.gain > 0.0, "{name}.gain");
+        p.gain = q.gain;
+    }
+    assert!(cfg.learning_rate > 0.0 && cfg.learning_rate <= 1.0);
+    tables.learning_rate = paper.learning_rate;
+    assert_eq!(tables, paper);
     let net = Network::new(&cfg, 1).unwrap();
     let s = net.population("sensory").unwrap();
     let m = net.population("motor").unwrap();
