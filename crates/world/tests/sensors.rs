@@ -298,7 +298,10 @@ fn obstacle_filling_the_view_reports_its_colour() {
 
 #[test]
 fn most_salient_object_wins() {
-    let cfg = axial_colour_config();
+    // The scene's distances are chosen for a 4 m colour range; pin it so the
+    // test does not depend on the shipped value.
+    let mut cfg = axial_colour_config();
+    cfg.colour.max_range = 4.0;
     let robot = Pose2::new(-1.5, 0.0, 0.0);
     // Near obstacle off to the side (not on the line of sight), far target
     // ahead: the obstacle is more salient and is reported.
