@@ -1,6 +1,10 @@
 //! `snn-nav`: the project's command line.
 
+mod experiment;
+mod figures;
 mod probe;
+mod run;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -17,15 +21,47 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The main job: train and test the robot with the simulator and brain
+    /// nodes in one process over DDS; prints the results table and writes
+    /// results and figures.
+    Run(run::RunArgs),
+    /// The experiment's figures (PNG and SVG) from `experiment --json`.
+    Figures(figures::FiguresArgs),
+    /// Run one node as this process: `snn-nav node simulator|brain|reward
+    /// [--dds-interfaces ...] [--ros-args ...]` (the same as the
+    /// `snn-nav-simulator`, `snn-nav-brain` and `snn-nav-reward` binaries).
+    Node {
+        /// Which node.
+        #[arg(value_parser = ["simulator", "brain", "reward"])]
+        which: String,
+        /// Its arguments, `--ros-args` included.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
+    /// Train and test the robot in-process, without DDS (same seeds, same
+    /// outcomes as `run`).
+    Experiment(experiment::ExperimentArgs),
+    /// The in-process experiment over many training seeds in parallel:
+    /// mean and 95 % confidence interval.
+    Sweep(sweep::SweepArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Run(args) => run::run(args, &mut std::io::stdout().lock()),
+        Command::Figures(args) => figures::run(args, &mut std::io::stdout().lock()),
+        Command::Node { which, args } => match which.as_str() {
+            "simulator" => snn_nav_simulator_node::process::run_process(args.clone()),
+            "brain" => snn_nav_brain_node::process::run_process(args.clone()),
+            _ => snn_nav_reward_node::process::run_process(args.clone()),
+        },
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
+        Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
+        Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

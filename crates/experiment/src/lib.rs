@@ -16,15 +16,21 @@
 //! with the controller frozen.
 
 pub mod baselines;
+pub mod qlearning;
 pub mod stats;
 
 use serde::{Deserialize, Serialize};
 use snn_nav_brain::{Action, Brain, BrainConfig, BrainError, ColourSample, Phase, SensorInput};
+use snn_nav_reward::Cause;
 use snn_nav_reward::RewardConfig;
 use snn_nav_session::{
     Command, Event, Frame, ScenarioSource, Session, SessionConfig, SessionError,
 };
 use snn_nav_world::{Outcome, WorldConfig};
+
+pub use snn_nav_brain::record::{
+    Block, RasterRecord, Recorder, Records, WeightChange, WeightMatrix,
+};
 
 /// Why an experiment could not run.
 #[derive(Debug, thiserror::Error)]
@@ -142,11 +148,22 @@ pub trait Controller {
     /// Switches between training (learning) and testing (frozen).
     fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError>;
     /// One control period: the readings and the reward judged for the
-    /// period that just ended, to a command.
-    fn act(&mut self, input: &SensorInput, reward: f32) -> Result<Action, ExperimentError>;
+    /// period that just ended (`target_reached` when that reward is for
+    /// reaching the target), to a command.
+    fn act(
+        &mut self,
+        input: &SensorInput,
+        reward: f32,
+        target_reached: bool,
+    ) -> Result<Action, ExperimentError>;
     /// Group mean weights `(pre, post, mean)`, for controllers that have
     /// them.
-    fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
+    fn group_weights(&mut self) -> Option<GroupMeans> {
+        None
+    }
+    /// What the controller recorded for figures (rasters, the first-reward
+    /// weight change), taken once.
+    fn take_records(&mut self) -> Option<Records> {
         None
     }
 }
@@ -155,23 +172,32 @@ pub trait Controller {
 pub struct BrainController {
     brain: Brain,
     name: String,
+    recorder: Recorder,
 }
 
 impl BrainController {
-    /// A fresh brain from `cfg` and `seed`.
-    pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, ExperimentError> {
-        Ok(Self {
-            brain: Brain::new(cfg, seed)?,
-            name: "snn".into(),
-        })
+    /// A fresh brain from `cfg` and `seed`, recording rasters of
+    /// `raster_seconds` at each phase start.
+    pub fn new(cfg: BrainConfig, seed: u64, raster_seconds: f64) -> Result<Self, ExperimentError> {
+        Ok(Self::from_brain(
+            Brain::new(cfg, seed)?,
+            "snn",
+            raster_seconds,
+        ))
     }
 
     /// Wraps an existing brain under `name`.
-    pub fn from_brain(brain: Brain, name: &str) -> Self {
+    pub fn from_brain(brain: Brain, name: &str, raster_seconds: f64) -> Self {
+        let period = f64::from(brain.config().encoding.period_ms) * 1e-3;
         Self {
             brain,
             name: name.into(),
+            recorder: Recorder::new(raster_seconds, period),
         }
+    }
+
+    fn time_s(&self) -> f64 {
+        self.brain.network().time_ms() as f64 * 1e-3
     }
 
     /// The brain.
@@ -191,15 +217,31 @@ impl Controller for BrainController {
     }
 
     fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError> {
-        Ok(self.brain.set_phase(phase)?)
+        self.brain.set_phase(phase)?;
+        let t = self.time_s();
+        self.recorder.phase_started(&mut self.brain, t);
+        Ok(())
     }
 
-    fn act(&mut self, input: &SensorInput, reward: f32) -> Result<Action, ExperimentError> {
-        Ok(self.brain.tick(input, reward)?)
+    fn act(
+        &mut self,
+        input: &SensorInput,
+        reward: f32,
+        target_reached: bool,
+    ) -> Result<Action, ExperimentError> {
+        let t = self.time_s();
+        self.recorder.before_tick(&self.brain, target_reached, t);
+        let a = self.brain.tick(input, reward)?;
+        self.recorder.after_tick(&mut self.brain);
+        Ok(a)
     }
 
-    fn group_weights(&mut self) -> Option<Vec<(String, String, f64)>> {
+    fn group_weights(&mut self) -> Option<GroupMeans> {
         Some(self.brain.group_weights())
+    }
+
+    fn take_records(&mut self) -> Option<Records> {
+        Some(self.recorder.take(&mut self.brain))
     }
 }
 
@@ -299,13 +341,16 @@ impl Rates {
     }
 }
 
+/// Mean weight per connection group: `(pre, post, mean)`.
+pub type GroupMeans = Vec<(String, String, f64)>;
+
 /// Group mean weights at one time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WeightSample {
     /// Simulated time since the phase began (s).
     pub t: f64,
     /// `(pre, post, mean)` per connection group.
-    pub groups: Vec<(String, String, f64)>,
+    pub groups: GroupMeans,
 }
 
 /// One phase's results.
@@ -317,6 +362,11 @@ pub struct PhaseResult {
     pub sim_seconds: f64,
     /// Group mean weights over time (controllers that have them).
     pub weights: Vec<WeightSample>,
+    /// Spikes over the first `record.raster_seconds` (controllers with
+    /// neurons).
+    pub raster: Option<RasterRecord>,
+    /// Weight change at the first target reward (training only).
+    pub first_reward: Option<WeightChange>,
 }
 
 impl PhaseResult {
@@ -366,7 +416,8 @@ pub fn run_phase(
             ]);
         }
         periods += 1;
-        let action = controller.act(&frame_input(&frame), frame_reward(&frame))?;
+        let reached = frame.reward.cause == Cause::TargetReached;
+        let action = controller.act(&frame_input(&frame), frame_reward(&frame), reached)?;
         let report = session.apply(action_command(action))?;
         for e in report.events {
             match e {
@@ -380,9 +431,8 @@ pub fn run_phase(
                     }
                 }
                 Event::Started { .. } => current = open_record(&e),
-                Event::Truncated { .. } => {
+                Event::Truncated { stats: s, .. } => {
                     if let Some(mut rec) = current.take() {
-                        let s = session.world().stats();
                         rec.duration = s.elapsed;
                         rec.path_length = s.path_length;
                         rec.straight_line_distance = s.straight_line_distance;
@@ -392,6 +442,15 @@ pub fn run_phase(
                 Event::Finished => {}
             }
         }
+    }
+    if let Some(mut records) = controller.take_records() {
+        result.raster = records
+            .rasters
+            .drain(..)
+            .rev()
+            .find(|(p, _)| *p == phase)
+            .map(|(_, r)| r);
+        result.first_reward = records.first_reward;
     }
     result.sim_seconds = (session.time_ns() - t0) as f64 * 1e-9;
     Ok(result)

@@ -9,6 +9,9 @@
 pub mod convert;
 pub mod node;
 pub mod params;
+pub mod process;
 
-pub use node::{Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorSummary};
+pub use node::{
+    Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorStatus, SimulatorSummary,
+};
 pub use params::{SimulatorParams, TimeMode};
