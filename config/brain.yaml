@@ -10,6 +10,7 @@ brain:
     control_period: 0.01            # s, must equal encoding.period_ms
     sensor_timeout: 0.5             # s (wall), a silent sensor stops the robot and pauses learning
     require_reward: true            # bool, lockstep: wait for the reward of each frame too
+    lockstep_grace: 0.1             # s (wall), lockstep: a frame missing sensor messages this long is completed from held readings (encoding.hold_periods)
     state_file: ""                  # path: load at start if it exists, save on shutdown ("": neither)
     checkpoint:
       dir: ""                       # directory of periodic checkpoints ("": none)
@@ -37,6 +38,7 @@ brain:
         far: 0.8                    # m, range at or beyond which there is no drive (linear in between)
         current_max: 20.0           # current into each obstacle neuron at full drive
       sensory_noise_std: 2.0        # per-ms Gaussian noise std on every sensory neuron (desynchronises them)
+      hold_periods: 5               # periods a lost sensor message is replaced by its channel's last reading (0 = never; past it the robot stops)
     decoding:
       base_speed: 0.2               # m/s, forward speed (TurtleBot3 Burger: 0.22 max): the network steers
       turn_gain: 6.0                # rad/s per unit of smoothed (MR - ML) spikes per neuron per period

@@ -125,12 +125,18 @@ fn collect<T: serde::de::DeserializeOwned + Send + Sync + 'static>(
 }
 
 /// Lockstep: frames flow, the brain drives; one sensor goes silent: the
-/// brain stops the robot (zero twist) and runs no period (no dopamine from
-/// stale data) until the sensor returns, then drives again.
+/// brain holds its last reading for `encoding.hold_periods` periods (a lost
+/// message), then stops the robot (zero twist) and runs no period (no
+/// dopamine from stale data) until the sensor returns, then drives again.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn silent_sensor_stops_the_robot_and_pauses_the_network() {
     let ctx = context(41);
-    let p = params(&["sensor_timeout:=0.3"]);
+    let hold = 3;
+    let p = params(&[
+        "sensor_timeout:=0.3",
+        "lockstep_grace:=0.05",
+        &format!("encoding.hold_periods:={hold}"),
+    ]);
     let (brain, handle) = BrainNode::new(&ctx, "/", "brain", vec![], p).unwrap();
     let task = tokio::spawn(brain.run());
     let robot_ctx = context(41);
@@ -170,9 +176,12 @@ async fn silent_sensor_stops_the_robot_and_pauses_the_network() {
             .filter(|(at, _)| *at > silent_from)
             .map(|(_, m)| m.linear.x)
             .collect();
-        assert!(!after.is_empty(), "the brain must command a stop");
+        // The held periods (and an answer or two to frames sent before
+        // the silence) may still drive; every later command is a stop.
+        let tail = after.get(hold + 2..).unwrap_or(&[]);
+        assert!(!tail.is_empty(), "the brain must command a stop: {after:?}");
         assert!(
-            after.iter().all(|v| *v == 0.0),
+            tail.iter().all(|v| *v == 0.0),
             "stopped while silent: {after:?}"
         );
     }
@@ -190,6 +199,7 @@ async fn silent_sensor_stops_the_robot_and_pauses_the_network() {
     handle.shutdown();
     let summary = task.await.unwrap().unwrap();
     assert!(summary.paused > 0, "{summary:?}");
+    assert!(summary.held >= hold as u64, "{summary:?}");
     assert!(summary.ticks >= 200, "{summary:?}");
 }
 

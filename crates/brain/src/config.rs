@@ -88,6 +88,9 @@ pub struct EncodingConfig {
     /// Gaussian noise std (per ms) on every sensory neuron, so that neurons
     /// with the same drive do not fire in lock step.
     pub sensory_noise_std: f64,
+    /// Periods a lost sensor message is replaced by the last reading of its
+    /// channel ([`crate::SensorHold`]); 0 never holds.
+    pub hold_periods: u32,
 }
 
 /// Motor decoding.
@@ -200,6 +203,15 @@ impl BrainConfig {
             e.target.current_per_intensity,
             0.0,
         )?;
+        if e.hold_periods > 1000 {
+            return Err(err(
+                "encoding.hold_periods",
+                format!(
+                    "must be <= 1000 (10 s of 10 ms periods), got {}",
+                    e.hold_periods
+                ),
+            ));
+        }
         finite_at_least("encoding.obstacle.near", e.obstacle.near, 0.0)?;
         finite_at_least("encoding.obstacle.current_max", e.obstacle.current_max, 0.0)?;
         if !(e.obstacle.far.is_finite() && e.obstacle.far > e.obstacle.near) {

@@ -35,6 +35,7 @@
 //! wall terms, as a real controller's would.
 
 pub mod config;
+pub mod hold;
 pub mod record;
 
 use rand::SeedableRng;
@@ -45,6 +46,7 @@ use snn_nav_spiking::{GroupId, Learning, Network, Noise, PopulationId};
 
 pub use config::{BrainConfig, BrainConfigError};
 use config::{DecodingConfig, EncodingConfig};
+pub use hold::{Filled, SensorHold};
 
 /// One colour sensor's reading, as `snn_nav_msgs/ColourReading` carries it.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -65,6 +65,10 @@ impl Braitenberg {
 }
 
 impl Controller for Braitenberg {
+    fn hold_periods(&self) -> u32 {
+        self.encoding.hold_periods
+    }
+
     fn name(&self) -> String {
         "braitenberg".into()
     }

@@ -20,7 +20,9 @@ pub mod qlearning;
 pub mod stats;
 
 use serde::{Deserialize, Serialize};
-use snn_nav_brain::{Action, Brain, BrainConfig, BrainError, ColourSample, Phase, SensorInput};
+use snn_nav_brain::{
+    Action, Brain, BrainConfig, BrainError, ColourSample, Filled, Phase, SensorHold, SensorInput,
+};
 use snn_nav_reward::Cause;
 use snn_nav_reward::RewardConfig;
 use snn_nav_session::{
@@ -166,6 +168,9 @@ pub trait Controller {
     fn take_records(&mut self) -> Option<Records> {
         None
     }
+    /// Periods a lost sensor message is replaced by the last reading of its
+    /// channel (the controller's `encoding.hold_periods`).
+    fn hold_periods(&self) -> u32;
 }
 
 /// The spiking brain as a [`Controller`].
@@ -243,6 +248,10 @@ impl Controller for BrainController {
     fn take_records(&mut self) -> Option<Records> {
         Some(self.recorder.take(&mut self.brain))
     }
+
+    fn hold_periods(&self) -> u32 {
+        self.brain.config().encoding.hold_periods
+    }
 }
 
 /// A frame's readings as the brain receives them: the same f32 values the
@@ -259,6 +268,17 @@ pub fn frame_input(f: &Frame) -> SensorInput {
             intensity: c.intensity,
         }),
     }
+}
+
+/// A frame's readings as they reach the brain when some messages are
+/// lost (fault injection): through the brain's [`SensorHold`].
+pub fn received(hold: &mut SensorHold, f: &Frame) -> Filled {
+    let input = frame_input(f);
+    let got = |k: usize| !f.lost[k];
+    hold.fill(
+        [0, 1].map(|s| got(s).then_some(input.range[s])),
+        [0, 1].map(|s| got(2 + s).then_some(input.colour[s])),
+    )
 }
 
 /// The reward as the brain receives it (`snn_nav_msgs/Reward.reward` is a
@@ -367,6 +387,14 @@ pub struct PhaseResult {
     pub raster: Option<RasterRecord>,
     /// Weight change at the first target reward (training only).
     pub first_reward: Option<WeightChange>,
+    /// Periods with a lost sensor message completed from held readings
+    /// ([`SensorHold`]).
+    #[serde(default)]
+    pub held_periods: u64,
+    /// Periods with no usable readings (held ones too old): the robot was
+    /// stopped and the controller not run, as the brain node does.
+    #[serde(default)]
+    pub stopped_periods: u64,
 }
 
 impl PhaseResult {
@@ -393,6 +421,7 @@ pub fn run_phase(
     let mut result = PhaseResult::default();
     let mut current = open_record(&started);
     let mut periods = 0u64;
+    let mut hold = SensorHold::new(controller.hold_periods());
     let weights_every_ns = (record.weights_every * 1e9).round() as u64;
     let mut next_weights = t0;
     while let Some(frame) = session.frame() {
@@ -417,7 +446,17 @@ pub fn run_phase(
         }
         periods += 1;
         let reached = frame.reward.cause == Cause::TargetReached;
-        let action = controller.act(&frame_input(&frame), frame_reward(&frame), reached)?;
+        let action = match received(&mut hold, &frame) {
+            Filled::Fresh(input) => controller.act(&input, frame_reward(&frame), reached)?,
+            Filled::Held { input, .. } => {
+                result.held_periods += 1;
+                controller.act(&input, frame_reward(&frame), reached)?
+            }
+            Filled::Missing { .. } => {
+                result.stopped_periods += 1;
+                Action::default()
+            }
+        };
         let report = session.apply(action_command(action))?;
         for e in report.events {
             match e {

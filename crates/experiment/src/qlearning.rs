@@ -179,6 +179,10 @@ impl QLearning {
 }
 
 impl Controller for QLearning {
+    fn hold_periods(&self) -> u32 {
+        self.encoding.hold_periods
+    }
+
     fn name(&self) -> String {
         "q-learning".into()
     }

@@ -168,6 +168,7 @@ fn synthetic() -> ExperimentResult {
                 before,
                 after,
             }),
+            ..PhaseResult::default()
         },
         test: PhaseResult {
             episodes: test_eps,
@@ -175,6 +176,7 @@ fn synthetic() -> ExperimentResult {
             weights: Vec::new(),
             raster: Some(raster(2)),
             first_reward: None,
+            ..PhaseResult::default()
         },
     }
 }

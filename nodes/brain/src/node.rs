@@ -27,7 +27,7 @@ use std::time::{Duration, Instant};
 
 use ros2_client::{Context, NodeOptions, Publisher};
 use snn_nav_brain::record::{Recorder, Records};
-use snn_nav_brain::{Action, Brain, ColourSample, Phase, SensorInput};
+use snn_nav_brain::{Action, Brain, ColourSample, Filled, Phase, SensorHold, SensorInput};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, Vector3};
 use snn_nav_msgs::msg::{ColourReading, GroupWeights, Reward, SpikeCounts};
@@ -140,6 +140,8 @@ pub struct BrainSummary {
     pub dropped: u64,
     /// Periods skipped because a sensor was silent.
     pub paused: u64,
+    /// Lockstep periods completed from held readings (lost messages).
+    pub held: u64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -161,6 +163,8 @@ struct Partial {
     colour: [Option<ColourSample>; 2],
     reward: Option<(f32, u8)>,
     first_seen: Option<Instant>,
+    /// The grace passed and the held readings could not complete it.
+    hold_tried: bool,
 }
 
 impl Partial {
@@ -170,6 +174,26 @@ impl Partial {
             Part::Range(s, r) => self.range[s] = Some(r),
             Part::Colour(s, c) => self.colour[s] = Some(c),
             Part::Reward(r, c) => self.reward = Some((r, c)),
+        }
+    }
+
+    /// When this frame stops waiting: `grace` after its first part for a
+    /// completion from held readings, then `timeout` for giving up.
+    fn deadline(&self, grace: Duration, timeout: Duration) -> Option<Instant> {
+        let wait = if self.hold_tried {
+            timeout
+        } else {
+            grace.min(timeout)
+        };
+        self.first_seen.map(|t| t + wait)
+    }
+
+    /// The reward part, or none needed.
+    fn reward_part(&self, need_reward: bool) -> Option<(f32, u8)> {
+        match (self.reward, need_reward) {
+            (Some(r), _) => Some(r),
+            (None, false) => Some((0.0, Reward::NONE)),
+            (None, true) => None,
         }
     }
 
@@ -219,6 +243,7 @@ pub struct BrainNode {
     motor_names: Vec<String>,
     recorder: Recorder,
     last_stamp: u64,
+    hold: SensorHold,
 }
 
 /// Checks a range reading; REP-117 allows ±inf, nothing else non-finite or
@@ -414,8 +439,10 @@ impl BrainNode {
         let (ctl_tx, control) = mpsc::unbounded_channel();
         let g = &params.groups;
         let motor_names = vec![g.motor_left.clone(), g.motor_right.clone()];
+        let hold = SensorHold::new(params.encoding.hold_periods);
         Ok((
             Self {
+                hold,
                 params,
                 node,
                 brain,
@@ -595,14 +622,17 @@ impl BrainNode {
 
     async fn run_lockstep(&mut self) -> Result<(), BrainNodeError> {
         let timeout = Duration::from_secs_f64(self.params.sensor_timeout);
+        let grace = Duration::from_secs_f64(self.params.lockstep_grace);
         let need_reward = self.params.require_reward;
         let mut pending: BTreeMap<u64, Partial> = BTreeMap::new();
         let mut last: Option<(u64, Action)> = None;
         let mut repeat: Partial = Partial::default();
         let mut stopped_for: Option<u64> = None;
         loop {
-            let oldest_wait = pending.values().filter_map(|p| p.first_seen).min();
-            let deadline = oldest_wait.map(|t| t + timeout);
+            let deadline = pending
+                .values()
+                .filter_map(|p| p.deadline(grace, timeout))
+                .min();
             tokio::select! {
                 m = next_in(&mut self.incoming, &mut self.rewards) => {
                     let Some(m) = m else { return Ok(()) };
@@ -633,6 +663,11 @@ impl BrainNode {
                             if let Some((input, reward)) = p.complete(need_reward) {
                                 // Older incomplete frames will never complete.
                                 pending = pending.split_off(&(stamp + 1));
+                                // Keeps the held readings current.
+                                let _ = self.hold.fill(
+                                    input.range.map(Some),
+                                    input.colour.map(Some),
+                                );
                                 repeat = Partial::default();
                                 if stopped_for.take().is_some() {
                                     info!("sensors back: resuming");
@@ -657,9 +692,40 @@ impl BrainNode {
                         None => std::future::pending().await,
                     }
                 } => {
+                    let (&stamp, p) = pending
+                        .iter_mut()
+                        .min_by_key(|(_, p)| p.deadline(grace, timeout))
+                        .expect("deadline implies a pending frame");
+                    if !p.hold_tried {
+                        // Lost messages: complete the frame from the last
+                        // readings while they are recent enough.
+                        p.hold_tried = true;
+                        if let Some(reward) = p.reward_part(need_reward)
+                            && let Filled::Held { input, held } = self.hold.fill(p.range, p.colour)
+                        {
+                            let names = ["ultrasonic/left", "ultrasonic/right", "colour/left", "colour/right"];
+                            let which: Vec<&str> = (0..4).filter(|&k| held[k]).map(|k| names[k]).collect();
+                            warn_throttled!(
+                                self.throttle,
+                                "held",
+                                "lockstep: frame at t = {:.3} s still missing {} after {:.2} s: last readings held",
+                                stamp as f64 * 1e-9,
+                                which.join(", "),
+                                grace.as_secs_f64()
+                            );
+                            self.summary.held += 1;
+                            pending = pending.split_off(&(stamp + 1));
+                            repeat = Partial::default();
+                            if stopped_for.take().is_some() {
+                                info!("sensors back: resuming");
+                            }
+                            let action = self.tick(stamp, &input, reward)?;
+                            last = Some((stamp, action));
+                        }
+                        continue;
+                    }
                     // A frame stayed incomplete: a sensor is silent. Stop the
                     // robot, learn nothing from it, and move on.
-                    let (&stamp, p) = pending.iter().next().expect("deadline implies a pending frame");
                     let missing = describe_missing(p, need_reward);
                     self.summary.paused += 1;
                     warn_throttled!(

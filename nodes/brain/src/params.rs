@@ -50,6 +50,11 @@ pub struct BrainParams {
     pub sensor_timeout: f64,
     /// Lockstep: wait for the reward topic's message of each frame too.
     pub require_reward: bool,
+    /// Lockstep: a frame still missing sensor messages this long (s, wall)
+    /// after its first part arrived is completed from the last readings
+    /// (`encoding.hold_periods`), so a lost message costs this much wall
+    /// time instead of `sensor_timeout`.
+    pub lockstep_grace: f64,
     /// Load the network from this file at start if it exists, and save to
     /// it on shutdown ("": neither).
     pub state_file: String,
@@ -122,6 +127,7 @@ impl BrainParams {
         for (name, v) in [
             ("control_period", self.control_period),
             ("sensor_timeout", self.sensor_timeout),
+            ("lockstep_grace", self.lockstep_grace),
             ("checkpoint.interval", self.checkpoint.interval),
             ("group_weights_period", self.group_weights_period),
         ] {

@@ -403,6 +403,10 @@ impl Running {
             weights,
             raster: None,
             first_reward: None,
+            // Over DDS the brain node counts these (its summary's `held`
+            // and `paused`), per run rather than per phase.
+            held_periods: 0,
+            stopped_periods: 0,
         }
     }
 
