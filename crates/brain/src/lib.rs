@@ -36,6 +36,7 @@
 
 pub mod config;
 pub mod record;
+pub mod state;
 
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};
@@ -135,6 +136,9 @@ pub enum BrainError {
     /// A reading is not usable.
     #[error("bad sensor input: {0}")]
     BadInput(String),
+    /// A saved brain state could not be read (see [`state`]).
+    #[error("brain state: {0}")]
+    State(String),
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -230,6 +234,34 @@ fn group(net: &Network, role: &'static str, name: &str) -> Result<GroupId, Brain
     })
 }
 
+impl Groups {
+    /// The configured groups in `net`.
+    fn find(cfg: &BrainConfig, net: &Network) -> Result<Self, BrainError> {
+        let g = &cfg.groups;
+        let tar = [
+            group(net, "target_left", &g.target_left)?,
+            group(net, "target_right", &g.target_right)?,
+        ];
+        let obs = [
+            group(net, "obstacle_left", &g.obstacle_left)?,
+            group(net, "obstacle_right", &g.obstacle_right)?,
+        ];
+        let motor = [
+            group(net, "motor_left", &g.motor_left)?,
+            group(net, "motor_right", &g.motor_right)?,
+        ];
+        let info = |g: GroupId| net.group_info(g).expect("group ids come from this network");
+        Ok(Groups {
+            tar,
+            obs,
+            motor,
+            motor_pop: info(motor[0]).population,
+            sensory_pops: [tar[0], tar[1], obs[0], obs[1]].map(|g| info(g).population),
+            motor_size: motor.map(|g| info(g).len as f64),
+        })
+    }
+}
+
 impl Brain {
     /// A brain in the training phase, from a validated config.
     pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, BrainError> {
@@ -242,28 +274,7 @@ impl Brain {
     /// A brain around an existing network (a loaded checkpoint, say).
     pub fn with_network(cfg: BrainConfig, net: Network, seed: u64) -> Result<Self, BrainError> {
         cfg.validate()?;
-        let g = &cfg.groups;
-        let tar = [
-            group(&net, "target_left", &g.target_left)?,
-            group(&net, "target_right", &g.target_right)?,
-        ];
-        let obs = [
-            group(&net, "obstacle_left", &g.obstacle_left)?,
-            group(&net, "obstacle_right", &g.obstacle_right)?,
-        ];
-        let motor = [
-            group(&net, "motor_left", &g.motor_left)?,
-            group(&net, "motor_right", &g.motor_right)?,
-        ];
-        let info = |g: GroupId| net.group_info(g).expect("group ids come from this network");
-        let groups = Groups {
-            tar,
-            obs,
-            motor,
-            motor_pop: info(motor[0]).population,
-            sensory_pops: [tar[0], tar[1], obs[0], obs[1]].map(|g| info(g).population),
-            motor_size: motor.map(|g| info(g).len as f64),
-        };
+        let groups = Groups::find(&cfg, &net)?;
         // Babbling draws come from their own stream, apart from the
         // network's noise, so that changing one leaves the other alone.
         let rng = Xoshiro256PlusPlus::seed_from_u64(seed ^ 0xb4bb_1e5e_ed00_0001);

@@ -150,7 +150,7 @@ pub struct Records {
 }
 
 /// Records rasters and the first-reward weight change while a brain runs.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Recorder {
     raster_periods: u32,
     period_s: f64,
@@ -236,9 +236,50 @@ impl Recorder {
         }
     }
 
+    /// Its state, to go on later with [`Recorder::restore`]; `None` while a
+    /// raster window is open, since the spikes of that window are kept in
+    /// the network's raster, which the network state does not carry.
+    pub fn save(&self) -> Option<RecorderState> {
+        if self.raster.is_some() {
+            return None;
+        }
+        Some(RecorderState {
+            raster_periods: self.raster_periods,
+            period_s: self.period_s,
+            first: self.first.clone(),
+            phase_start_s: self.phase_start_s,
+            records: self.records.clone(),
+        })
+    }
+
+    /// A recorder that goes on from a [`Recorder::save`]d state.
+    pub fn restore(state: RecorderState) -> Self {
+        Self {
+            raster_periods: state.raster_periods,
+            period_s: state.period_s,
+            raster: None,
+            first: state.first,
+            phase_start_s: state.phase_start_s,
+            records: state.records,
+        }
+    }
+
     /// Everything recorded so far (an open raster is closed first).
     pub fn take(&mut self, brain: &mut Brain) -> Records {
         self.close_raster(brain);
         std::mem::take(&mut self.records)
     }
+}
+
+/// A [`Recorder`]'s state outside raster windows ([`Recorder::save`]),
+/// serde-serialisable (floats round-trip exactly through JSON with
+/// `serde_json`'s `float_roundtrip`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RecorderState {
+    raster_periods: u32,
+    period_s: f64,
+    first: Option<(WeightMatrix, f64, u32)>,
+    phase_start_s: f64,
+    records: Records,
 }
