@@ -25,8 +25,9 @@
 use serde::{Deserialize, Serialize};
 use snn_nav_reward::{GroundTruthJudge, Reward, RewardConfig, RewardConfigError};
 use snn_nav_world::{
-    CommandError, EpisodeStats, GroundTruth, Outcome, Pose2, Scenario, ScenarioError, ScenarioSet,
-    SensorReadings, WheelSpeeds, World, WorldConfig, WorldError,
+    ColourReading, CommandError, EpisodeStats, GroundTruth, Outcome, Pose2, RangeReading, Rgba,
+    Scenario, ScenarioError, ScenarioSet, SensorReadings, WheelSpeeds, World, WorldConfig,
+    WorldError,
 };
 
 /// Why a session could not be set up or go on.
@@ -60,10 +61,14 @@ pub enum SessionError {
     /// The fault config is invalid.
     #[error("{0}")]
     Faults(String),
+    /// A [`SessionMark`] cannot be taken now or does not fit this config.
+    #[error("session mark: {0}")]
+    Mark(String),
 }
 
 /// Where each episode's scenario comes from.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ScenarioSource {
     /// Drawn from the world config: episode `i` uses seed
     /// [`episode_seed`]`(seed, i)`. `episodes: None` runs without end.
@@ -262,6 +267,78 @@ pub struct Session {
     fault_rng: u64,
     history: std::collections::VecDeque<SensorReadings>,
     cached: Option<Frame>,
+    /// Set when an episode has just started and nothing of it has been
+    /// sensed or run yet: the only moment a [`SessionMark`] is taken.
+    fresh: bool,
+}
+
+/// Where a session stands right after an episode has started, before its
+/// first frame: enough to rebuild the session exactly ([`Session::mark`],
+/// [`Session::resume`]). The episode's world is not stored: it is
+/// regenerated from the episode's scenario and noise seed, as the session
+/// itself does at every episode start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SessionMark {
+    /// The episode that has just started.
+    pub episode: u32,
+    /// Simulated time (physics steps).
+    pub time_steps: u64,
+    /// End of the sequence's time budget (physics steps), if any.
+    pub budget_end: Option<u64>,
+    /// State of the sensor-loss generator.
+    pub fault_rng: u64,
+    /// The episode sequence.
+    pub source: ScenarioSource,
+    /// The sensing-latency queue, oldest first, as [`reading_bits`]: with
+    /// `faults.sensor_delay > 0` an episode's first frames carry the
+    /// previous episode's last readings, so the queue is part of the state.
+    pub history: Vec<[u32; 18]>,
+    /// The session's noise seed and physics steps per control period, to
+    /// refuse resuming under another config.
+    pub noise_seed: u64,
+    /// Physics steps per control period.
+    pub steps_per_period: u32,
+}
+
+/// A reading's f32 fields as bits (ranges may be infinite, which JSON
+/// cannot carry): per ultrasonic sensor range, min, max, field of view;
+/// per colour sensor r, g, b, a, intensity.
+pub fn reading_bits(r: &SensorReadings) -> [u32; 18] {
+    let mut out = [0u32; 18];
+    for (k, u) in r.ultrasonic.iter().enumerate() {
+        out[4 * k..4 * k + 4].copy_from_slice(
+            &[u.range, u.min_range, u.max_range, u.field_of_view].map(f32::to_bits),
+        );
+    }
+    for (k, c) in r.colour.iter().enumerate() {
+        let x = &c.colour;
+        out[8 + 5 * k..13 + 5 * k]
+            .copy_from_slice(&[x.r, x.g, x.b, x.a, c.intensity].map(f32::to_bits));
+    }
+    out
+}
+
+/// The inverse of [`reading_bits`].
+pub fn reading_from_bits(b: &[u32; 18]) -> SensorReadings {
+    let f = |i: usize| f32::from_bits(b[i]);
+    SensorReadings {
+        ultrasonic: [0, 1].map(|k| RangeReading {
+            range: f(4 * k),
+            min_range: f(4 * k + 1),
+            max_range: f(4 * k + 2),
+            field_of_view: f(4 * k + 3),
+        }),
+        colour: [0, 1].map(|k| ColourReading {
+            colour: Rgba {
+                r: f(8 + 5 * k),
+                g: f(9 + 5 * k),
+                b: f(10 + 5 * k),
+                a: f(11 + 5 * k),
+            },
+            intensity: f(12 + 5 * k),
+        }),
+    }
 }
 
 /// One draw in [0, 1) from a SplitMix64 state (the loss draws).
@@ -282,6 +359,21 @@ impl Session {
         cfg: &SessionConfig,
         source: ScenarioSource,
     ) -> Result<(Self, Event), SessionError> {
+        let s = Self::at_episode(world_cfg, reward_cfg, cfg, source, 0)?;
+        let started = s.started_event();
+        Ok((s, started))
+    }
+
+    /// A session whose episode `episode` of `source` has just started (the
+    /// same state as [`Session::new`] for 0, or as the session after that
+    /// episode's `Started` event, time and faults aside).
+    fn at_episode(
+        world_cfg: WorldConfig,
+        reward_cfg: RewardConfig,
+        cfg: &SessionConfig,
+        source: ScenarioSource,
+        episode: u32,
+    ) -> Result<Self, SessionError> {
         let dt = world_cfg.physics.dt;
         let ratio = cfg.control_period / dt;
         let steps = ratio.round();
@@ -299,11 +391,11 @@ impl Session {
         }
         cfg.faults.validate()?;
         let judge = GroundTruthJudge::new(reward_cfg)?;
-        let (scenario, scenario_seed) = Self::scenario_for(&world_cfg, &source, 0)?;
+        let (scenario, scenario_seed) = Self::scenario_for(&world_cfg, &source, episode)?;
         let world = World::new(
             &world_cfg,
             scenario,
-            noise_seed(cfg.noise_seed, scenario_seed, 0),
+            noise_seed(cfg.noise_seed, scenario_seed, episode),
         )?;
         let mut s = Self {
             dt_ns: (dt * 1e9).round() as u64,
@@ -313,7 +405,7 @@ impl Session {
             steps_per_period: steps as u32,
             judge,
             world,
-            episode: 0,
+            episode,
             scenario_seed,
             time_steps: 0,
             reward: Reward::NONE,
@@ -324,12 +416,86 @@ impl Session {
             faults: cfg.faults.clone(),
             history: std::collections::VecDeque::new(),
             cached: None,
+            fresh: true,
         };
-        let started = s.started_event();
         s.judge.reset();
         let seen = s.target_seen();
         let _ = s.judge.judge(&s.world.ground_truth(), None, seen);
-        Ok((s, started))
+        Ok(s)
+    }
+
+    /// Where the session stands, to [`resume`](Session::resume) it later.
+    /// Only right after an episode has started (after its `Started` event,
+    /// before its first [`frame`](Session::frame)); an error otherwise.
+    pub fn mark(&self) -> Result<SessionMark, SessionError> {
+        if !self.fresh || self.finished || self.terminal.is_some() {
+            return Err(SessionError::Mark(format!(
+                "episode {} is under way: a mark is taken only right after an episode starts",
+                self.episode
+            )));
+        }
+        Ok(SessionMark {
+            episode: self.episode,
+            time_steps: self.time_steps,
+            budget_end: self.budget_end,
+            fault_rng: self.fault_rng,
+            source: self.source.clone(),
+            history: self.history.iter().map(reading_bits).collect(),
+            noise_seed: self.noise_seed,
+            steps_per_period: self.steps_per_period,
+        })
+    }
+
+    /// The session at `mark`, under the config it was taken with: it goes
+    /// on exactly as the marked session would have. A mark of another
+    /// noise seed or control period, or an episode the source does not
+    /// have, is an error.
+    pub fn resume(
+        world_cfg: WorldConfig,
+        reward_cfg: RewardConfig,
+        cfg: &SessionConfig,
+        mark: SessionMark,
+    ) -> Result<Self, SessionError> {
+        let SessionMark {
+            episode,
+            time_steps,
+            budget_end,
+            fault_rng,
+            source,
+            history,
+            noise_seed,
+            steps_per_period,
+        } = mark;
+        let count = match &source {
+            ScenarioSource::Generated { episodes, .. } => *episodes,
+            ScenarioSource::Replay(set) => Some(set.scenarios.len() as u32),
+        };
+        if count.is_some_and(|n| episode >= n) {
+            return Err(SessionError::Mark(format!(
+                "episode {episode} is past the sequence's {} episodes",
+                count.unwrap_or(0)
+            )));
+        }
+        if history.len() > cfg.faults.sensor_delay as usize + 1 {
+            return Err(SessionError::Mark(format!(
+                "{} queued readings, more than faults.sensor_delay = {} allows",
+                history.len(),
+                cfg.faults.sensor_delay
+            )));
+        }
+        let mut s = Self::at_episode(world_cfg, reward_cfg, cfg, source, episode)?;
+        if (noise_seed, steps_per_period) != (s.noise_seed, s.steps_per_period) {
+            return Err(SessionError::Mark(format!(
+                "taken with noise_seed {noise_seed} and {steps_per_period} steps per period, \
+                 configured {} and {}",
+                s.noise_seed, s.steps_per_period
+            )));
+        }
+        s.time_steps = time_steps;
+        s.budget_end = budget_end;
+        s.fault_rng = fault_rng;
+        s.history = history.iter().map(reading_from_bits).collect();
+        Ok(s)
     }
 
     fn scenario_for(
@@ -396,6 +562,7 @@ impl Session {
             self.history.pop_front();
         }
         let readings = *self.history.front().expect("just pushed");
+        self.fresh = false;
         let mut lost = [false; 4];
         if self.faults.sensor_drop > 0.0 {
             for l in &mut lost {
@@ -484,6 +651,7 @@ impl Session {
         self.judge.reset();
         let seen = self.target_seen();
         let _ = self.judge.judge(&self.world.ground_truth(), None, seen);
+        self.fresh = true;
         report.events.push(self.started_event());
         Ok(())
     }
@@ -522,6 +690,7 @@ impl Session {
         self.judge.reset();
         let seen = self.target_seen();
         let _ = self.judge.judge(&self.world.ground_truth(), None, seen);
+        self.fresh = true;
         Ok(self.started_event())
     }
 
