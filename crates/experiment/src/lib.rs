@@ -16,6 +16,7 @@
 //! with the controller frozen.
 
 pub mod baselines;
+pub mod checkpoint;
 pub mod qlearning;
 pub mod stats;
 
@@ -49,6 +50,9 @@ pub enum ExperimentError {
         /// What went wrong.
         message: String,
     },
+    /// A training checkpoint could not be written or resumed from.
+    #[error("checkpoint: {0}")]
+    Checkpoint(String),
     /// The protocol is invalid.
     #[error("protocol.{field}: {message}")]
     Protocol {
@@ -166,6 +170,20 @@ pub trait Controller {
     fn take_records(&mut self) -> Option<Records> {
         None
     }
+    /// The whole state as bytes, for a training checkpoint
+    /// ([`checkpoint`]); [`Controller::load_state`] goes on from them
+    /// exactly. `None` when it cannot be saved now (the checkpoint then
+    /// waits for the next episode start) or at all (the default).
+    fn save_state(&self) -> Option<Vec<u8>> {
+        None
+    }
+    /// Goes on from [`Controller::save_state`]'s bytes.
+    fn load_state(&mut self, _bytes: &[u8]) -> Result<(), ExperimentError> {
+        Err(ExperimentError::Controller {
+            controller: self.name(),
+            message: "this controller cannot be resumed from a checkpoint".into(),
+        })
+    }
 }
 
 /// The spiking brain as a [`Controller`].
@@ -243,7 +261,43 @@ impl Controller for BrainController {
     fn take_records(&mut self) -> Option<Records> {
         Some(self.recorder.take(&mut self.brain))
     }
+
+    /// A sealed envelope of kind [`BRAIN_CONTROLLER_KIND`] around: the
+    /// recorder's state as JSON, preceded by its length (u64 LE), then
+    /// [`Brain::encode`]'s bytes. `None` while a raster window is open.
+    fn save_state(&self) -> Option<Vec<u8>> {
+        let rec = serde_json::to_vec(&self.recorder.save()?).expect("recorder state serialises");
+        let mut payload = (rec.len() as u64).to_le_bytes().to_vec();
+        payload.extend_from_slice(&rec);
+        payload.extend_from_slice(&self.brain.encode());
+        Some(snn_nav_persist::seal(BRAIN_CONTROLLER_KIND, 1, &payload))
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ExperimentError> {
+        let bad = |m: String| ExperimentError::Controller {
+            controller: self.name.clone(),
+            message: m,
+        };
+        let payload = snn_nav_persist::open(bytes, BRAIN_CONTROLLER_KIND, 1)
+            .map_err(|e| bad(e.to_string()))?;
+        let (len, rest) = payload
+            .split_at_checked(8)
+            .ok_or_else(|| bad("state truncated".into()))?;
+        let len = u64::from_le_bytes(len.try_into().expect("8 bytes"));
+        let (rec, brain) = usize::try_from(len)
+            .ok()
+            .and_then(|n| rest.split_at_checked(n))
+            .ok_or_else(|| bad(format!("recorder state of {len} bytes truncated")))?;
+        let rec: snn_nav_brain::record::RecorderState =
+            serde_json::from_slice(rec).map_err(|e| bad(format!("recorder state: {e}")))?;
+        self.brain = Brain::decode(self.brain.config().clone(), brain)?;
+        self.recorder = Recorder::restore(rec);
+        Ok(())
+    }
 }
+
+/// Envelope kind of a [`BrainController`]'s saved state (version 1).
+pub const BRAIN_CONTROLLER_KIND: &str = "snn-nav brain controller";
 
 /// A frame's readings as the brain receives them: the same f32 values the
 /// ROS messages carry.
@@ -389,12 +443,34 @@ pub fn run_phase(
 ) -> Result<PhaseResult, ExperimentError> {
     controller.set_phase(phase)?;
     let started = session.begin_with_budget(source, budget_s)?;
-    let t0 = session.time_ns();
-    let mut result = PhaseResult::default();
-    let mut current = open_record(&started);
-    let mut periods = 0u64;
+    let progress = checkpoint::PhaseProgress::start(session.time_ns(), &started);
+    continue_phase(session, controller, phase, progress, record, None)
+}
+
+/// Called at every episode start of a phase (after its `Started` event,
+/// before its first frame) with the session, the controller and where the
+/// phase stands: the training checkpoints' hook.
+pub type EpisodeHook<'a> = dyn FnMut(&Session, &mut dyn Controller, checkpoint::ProgressRef<'_>) -> Result<(), ExperimentError>
+    + 'a;
+
+/// [`run_phase`] from `progress` (a phase just begun, or one resumed at an
+/// episode start), calling `hook` at each later episode start.
+pub fn continue_phase(
+    session: &mut Session,
+    controller: &mut dyn Controller,
+    phase: Phase,
+    progress: checkpoint::PhaseProgress,
+    record: &RecordProtocol,
+    mut hook: Option<&mut EpisodeHook<'_>>,
+) -> Result<PhaseResult, ExperimentError> {
+    let checkpoint::PhaseProgress {
+        t0_ns: t0,
+        mut result,
+        mut current,
+        mut periods,
+        next_weights_ns: mut next_weights,
+    } = progress;
     let weights_every_ns = (record.weights_every * 1e9).round() as u64;
-    let mut next_weights = t0;
     while let Some(frame) = session.frame() {
         if frame.time_ns >= next_weights {
             if let Some(groups) = controller.group_weights() {
@@ -419,6 +495,10 @@ pub fn run_phase(
         let reached = frame.reward.cause == Cause::TargetReached;
         let action = controller.act(&frame_input(&frame), frame_reward(&frame), reached)?;
         let report = session.apply(action_command(action))?;
+        let started = report
+            .events
+            .iter()
+            .any(|e| matches!(e, Event::Started { .. }));
         for e in report.events {
             match e {
                 Event::Ended { outcome, stats, .. } => {
@@ -442,6 +522,16 @@ pub fn run_phase(
                 Event::Finished => {}
             }
         }
+        if started && let Some(hook) = hook.as_deref_mut() {
+            let progress = checkpoint::ProgressRef {
+                t0_ns: t0,
+                result: &result,
+                current: current.as_ref(),
+                periods,
+                next_weights_ns: next_weights,
+            };
+            hook(session, controller, progress)?;
+        }
     }
     if let Some(mut records) = controller.take_records() {
         result.raster = records
@@ -456,7 +546,7 @@ pub fn run_phase(
     Ok(result)
 }
 
-fn open_record(e: &Event) -> Option<EpisodeRecord> {
+pub(crate) fn open_record(e: &Event) -> Option<EpisodeRecord> {
     match e {
         Event::Started {
             episode,
@@ -505,44 +595,5 @@ pub fn run_experiment(
     controller: &mut dyn Controller,
     learns: bool,
 ) -> Result<ExperimentResult, ExperimentError> {
-    setup.protocol.validate()?;
-    let p = &setup.protocol;
-    let first = ScenarioSource::Generated {
-        seed: p.train.scenario_seed,
-        episodes: None,
-    };
-    let (mut session, _) = Session::new(
-        setup.world.clone(),
-        setup.reward.clone(),
-        &setup.session,
-        first.clone(),
-    )?;
-    let train = if learns {
-        run_phase(
-            &mut session,
-            controller,
-            Phase::Train,
-            first,
-            Some(p.train.sim_seconds),
-            &p.record,
-        )?
-    } else {
-        PhaseResult::default()
-    };
-    let test = run_phase(
-        &mut session,
-        controller,
-        Phase::Test,
-        ScenarioSource::Generated {
-            seed: p.test.scenario_seed,
-            episodes: Some(p.test.episodes),
-        },
-        None,
-        &p.record,
-    )?;
-    Ok(ExperimentResult {
-        controller: controller.name(),
-        train,
-        test,
-    })
+    checkpoint::run_experiment_checkpointed(setup, controller, learns, None, None)
 }

@@ -1,0 +1,146 @@
+//! Training checkpoints: resuming from any checkpoint ends with exactly the
+//! results of the run it was taken from.
+
+use snn_nav_brain::BrainConfig;
+use snn_nav_experiment::checkpoint::{
+    CheckpointPolicy, Checkpoints, TrainCheckpoint, run_experiment_checkpointed,
+};
+use snn_nav_experiment::{
+    BrainController, ExperimentResult, Protocol, RecordProtocol, Setup, TestProtocol,
+    TrainProtocol, run_experiment,
+};
+use snn_nav_params::{ParamFile, shipped};
+use snn_nav_session::{FaultConfig, SessionConfig};
+
+fn setup() -> (Setup, BrainConfig) {
+    let sim = ParamFile::parse(shipped::SIMULATOR, "config/simulator.yaml")
+        .unwrap()
+        .node_params("/", "simulator")
+        .unwrap();
+    let b = ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
+        .unwrap()
+        .node_params("/", "brain")
+        .unwrap();
+    let brain = BrainConfig {
+        network: b.deserialize_at(&["network"]).unwrap(),
+        groups: b.deserialize_at(&["groups"]).unwrap(),
+        encoding: b.deserialize_at(&["encoding"]).unwrap(),
+        decoding: b.deserialize_at(&["decoding"]).unwrap(),
+        exploration: b.deserialize_at(&["exploration"]).unwrap(),
+        learning: b.deserialize_at(&["learning"]).unwrap(),
+    };
+    let setup = Setup {
+        world: sim.deserialize_at(&["world"]).unwrap(),
+        reward: sim.deserialize_at(&["reward"]).unwrap(),
+        session: SessionConfig {
+            control_period: 0.01,
+            noise_seed: 7,
+            // Faults on, so that their generator and the latency queue
+            // are part of what must be resumed.
+            faults: FaultConfig {
+                sensor_drop: 0.05,
+                sensor_delay: 2,
+                seed: 5,
+            },
+        },
+        protocol: Protocol {
+            train: TrainProtocol {
+                sim_seconds: 300.0,
+                scenario_seed: 1001,
+            },
+            test: TestProtocol {
+                episodes: 2,
+                scenario_seed: 2002,
+            },
+            record: RecordProtocol {
+                trajectory_every: 10,
+                weights_every: 1.0,
+                raster_seconds: 2.0,
+            },
+        },
+    };
+    (setup, brain)
+}
+
+fn brain(cfg: &BrainConfig) -> BrainController {
+    BrainController::new(cfg.clone(), 1, 2.0).unwrap()
+}
+
+/// A run that checkpoints at every episode start, and its checkpoints.
+fn checkpointed(
+    setup: &Setup,
+    cfg: &BrainConfig,
+    resume: Option<&[u8]>,
+) -> (ExperimentResult, Vec<Vec<u8>>) {
+    let mut saved = Vec::new();
+    let mut sink = |p: &[u8]| {
+        saved.push(p.to_vec());
+        Ok(())
+    };
+    let ck = Checkpoints {
+        policy: CheckpointPolicy {
+            every_episodes: 1,
+            every_sim_seconds: 0.0,
+        },
+        sink: &mut sink,
+    };
+    let r = run_experiment_checkpointed(setup, &mut brain(cfg), true, Some(ck), resume).unwrap();
+    (r, saved)
+}
+
+#[test]
+fn resume_from_any_checkpoint_equals_straight_through() {
+    let (setup, cfg) = setup();
+    let plain = run_experiment(&setup, &mut brain(&cfg), true).unwrap();
+    let (straight, saved) = checkpointed(&setup, &cfg, None);
+    // Checkpointing does not disturb the run.
+    assert_eq!(plain, straight);
+    assert!(
+        saved.len() >= 3,
+        "{} checkpoints in {} training episodes",
+        saved.len(),
+        straight.train.episodes.len()
+    );
+    let episodes: Vec<u32> = saved
+        .iter()
+        .map(|p| TrainCheckpoint::decode(p).unwrap().episode())
+        .collect();
+    eprintln!("checkpoints at training episodes {episodes:?}");
+    for k in [0, saved.len() / 2, saved.len() - 1] {
+        let (resumed, later) = checkpointed(&setup, &cfg, Some(&saved[k]));
+        assert!(resumed == straight, "resumed from checkpoint {k} differs");
+        // And it checkpoints where the straight run did, the same bytes.
+        assert!(later == saved[k + 1..], "checkpoints after {k} differ");
+    }
+}
+
+#[test]
+fn a_checkpoint_of_another_setup_or_a_broken_one_is_refused() {
+    let (setup, cfg) = setup();
+    let mut short = setup.clone();
+    short.protocol.train.sim_seconds = 150.0;
+    short.protocol.test.episodes = 1;
+    let (_, saved) = checkpointed(&short, &cfg, None);
+    let first = saved.first().expect("a checkpoint within 150 s").clone();
+
+    let err = |s: &Setup, p: &[u8]| {
+        run_experiment_checkpointed(s, &mut brain(&cfg), true, None, Some(p))
+            .unwrap_err()
+            .to_string()
+    };
+    let m = err(&setup, &first);
+    assert!(m.contains("another protocol config"), "{m}");
+    let mut world = short.clone();
+    world.session.noise_seed = 8;
+    let m = err(&world, &first);
+    assert!(m.contains("another session config"), "{m}");
+    for n in [0, 5, 100, first.len() - 1] {
+        let m = err(&short, &first[..n]);
+        assert!(m.starts_with("checkpoint:") || m.contains("truncated"), "{n}: {m}");
+    }
+    // The non-learning path cannot resume.
+    let m = run_experiment_checkpointed(&short, &mut brain(&cfg), false, None, Some(&first))
+        .unwrap_err()
+        .to_string();
+    assert!(m.contains("only a training phase"), "{m}");
+}
