@@ -16,6 +16,12 @@ launcher:
         raster_seconds: 2.0         # s (simulated), spike raster at the start of each phase (Figures 6C, 7C)
     seed: 1                         # seed of the brain (network and exploration)
     obstacles: 3                    # count, obstacles per scenario (overrides world.obstacles.count)
+    # Training checkpoints of `snn-nav experiment --checkpoint-dir DIR` (taken at
+    # training episode starts; `--resume` goes on from the newest good one).
+    checkpoint:
+      every_episodes: 10            # count, training episodes between checkpoints (0 = off; --checkpoint-every-episodes)
+      every_sim_seconds: 0.0        # s (simulated), training time between checkpoints (0 = off); either one makes one due
+      keep: 3                       # count, newest checkpoints kept (at least 2, so a torn newest one has a predecessor)
     # Baselines on the same scenarios (crate snn-nav-experiment).
     baselines:
       braitenberg:                  # hand-wired vehicle through the brain's encoding and decoding

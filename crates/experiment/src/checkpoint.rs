@@ -36,6 +36,8 @@
 //! kind [`CHECKPOINT_KIND`], version [`CHECKPOINT_VERSION`] (a
 //! `CheckpointStore` does it), so a torn or corrupt file is detected.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use serde::{Deserialize, Serialize};
 use snn_nav_brain::Phase;
 use snn_nav_reward::RewardConfig;
@@ -301,6 +303,10 @@ pub struct Checkpoints<'a> {
     /// e.g. to a `snn_nav_persist::CheckpointStore`. An error stops the
     /// run.
     pub sink: &'a mut dyn FnMut(&[u8]) -> Result<(), ExperimentError>,
+    /// When set (by a signal handler, say), the next episode start where
+    /// the controller can save writes a checkpoint whether due or not, and
+    /// the run stops with [`ExperimentError::Stopped`].
+    pub stop: Option<&'a AtomicBool>,
 }
 
 /// [`run_experiment`](crate::run_experiment), writing training
@@ -398,12 +404,13 @@ fn train_phase(
     checkpoints: Option<Checkpoints<'_>>,
 ) -> Result<PhaseResult, ExperimentError> {
     let record = &setup.protocol.record;
-    let Some(Checkpoints { policy, sink }) = checkpoints else {
+    let Some(Checkpoints { policy, sink, stop }) = checkpoints else {
         return continue_phase(session, controller, Phase::Train, progress, record, None);
     };
     let name = controller.name();
     let mut hook = |s: &Session, c: &mut dyn Controller, progress: ProgressRef<'_>| {
-        if !policy.due(&last, s.episode(), s.time_ns()) {
+        let stopping = stop.is_some_and(|f| f.load(Ordering::Relaxed));
+        if !stopping && !policy.due(&last, s.episode(), s.time_ns()) {
             return Ok(());
         }
         let Some(state) = c.save_state() else {
@@ -416,6 +423,11 @@ fn train_phase(
         };
         sink(&encode(setup, &name, &mark, progress, at, &state))?;
         last = at;
+        if stopping {
+            return Err(ExperimentError::Stopped {
+                episode: at.episode,
+            });
+        }
         Ok(())
     };
     continue_phase(

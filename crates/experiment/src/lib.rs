@@ -53,6 +53,13 @@ pub enum ExperimentError {
     /// A training checkpoint could not be written or resumed from.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// The run was asked to stop and has written a checkpoint to resume
+    /// from ([`checkpoint::Checkpoints::stop`]).
+    #[error("stopped at training episode {episode}, after writing a checkpoint to resume from")]
+    Stopped {
+        /// The training episode the checkpoint resumes at.
+        episode: u32,
+    },
     /// The protocol is invalid.
     #[error("protocol.{field}: {message}")]
     Protocol {

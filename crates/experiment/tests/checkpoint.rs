@@ -83,6 +83,7 @@ fn checkpointed(
             every_sim_seconds: 0.0,
         },
         sink: &mut sink,
+        stop: None,
     };
     let r = run_experiment_checkpointed(setup, &mut brain(cfg), true, Some(ck), resume).unwrap();
     (r, saved)
@@ -136,7 +137,10 @@ fn a_checkpoint_of_another_setup_or_a_broken_one_is_refused() {
     assert!(m.contains("another session config"), "{m}");
     for n in [0, 5, 100, first.len() - 1] {
         let m = err(&short, &first[..n]);
-        assert!(m.starts_with("checkpoint:") || m.contains("truncated"), "{n}: {m}");
+        assert!(
+            m.starts_with("checkpoint:") || m.contains("truncated"),
+            "{n}: {m}"
+        );
     }
     // The non-learning path cannot resume.
     let m = run_experiment_checkpointed(&short, &mut brain(&cfg), false, None, Some(&first))

@@ -21,6 +21,21 @@ pub struct LauncherParams {
     pub obstacles: u32,
     /// The baselines.
     pub baselines: BaselinesConfig,
+    /// Training checkpoints of `snn-nav experiment`.
+    pub checkpoint: CheckpointParams,
+}
+
+/// When `snn-nav experiment --checkpoint-dir` writes training checkpoints
+/// (`launcher.checkpoint` in `config/experiment.yaml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckpointParams {
+    /// Training episodes between checkpoints (0: off).
+    pub every_episodes: u32,
+    /// Simulated training seconds between checkpoints (0: off).
+    pub every_sim_seconds: f64,
+    /// Newest checkpoints kept (at least 2).
+    pub keep: usize,
 }
 
 /// All parameters of one experiment.
@@ -82,6 +97,10 @@ impl Configs {
         let launcher: LauncherParams = params.deserialize().context("launcher parameters")?;
         launcher.protocol.validate()?;
         launcher.baselines.qlearning.validate()?;
+        let every = launcher.checkpoint.every_sim_seconds;
+        if !(every.is_finite() && every >= 0.0) {
+            bail!("launcher: checkpoint.every_sim_seconds must be finite and >= 0, got {every}");
+        }
         let mut c = Self {
             sim,
             brain,
