@@ -9,6 +9,8 @@
 //! frame is incomplete and the caller stops the robot and learns nothing
 //! from it (see the brain node's silent-sensor handling).
 
+use serde::{Deserialize, Serialize};
+
 use crate::{ColourSample, SensorInput};
 
 /// The last reading of one channel and its age in periods.
@@ -73,7 +75,43 @@ fn take<T: Copy>(slot: &mut Option<Held<T>>, new: Option<T>, max: u32) -> (Optio
     }
 }
 
+/// A [`SensorHold`]'s state, for checkpoints: ranges as f32 bits (they may
+/// be ±inf, which JSON cannot carry), each held value with its age.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoldState {
+    /// The hold's length in periods.
+    pub hold_periods: u32,
+    /// Ultrasonic left and right: `(f32 bits, age)`.
+    pub range: [Option<(u32, u32)>; 2],
+    /// Colour left and right: `(reading, age)`.
+    pub colour: [Option<(ColourSample, u32)>; 2],
+}
+
 impl SensorHold {
+    /// The state, to resume from with [`SensorHold::from_state`].
+    pub fn state(&self) -> HoldState {
+        HoldState {
+            hold_periods: self.hold_periods,
+            range: self.range.map(|h| h.map(|h| (h.value.to_bits(), h.age))),
+            colour: self.colour.map(|h| h.map(|h| (h.value, h.age))),
+        }
+    }
+
+    /// A hold that goes on from `s`.
+    pub fn from_state(s: &HoldState) -> Self {
+        Self {
+            hold_periods: s.hold_periods,
+            range: s.range.map(|h| {
+                h.map(|(bits, age)| Held {
+                    value: f32::from_bits(bits),
+                    age,
+                })
+            }),
+            colour: s.colour.map(|h| h.map(|(value, age)| Held { value, age })),
+        }
+    }
+
     /// A hold of at most `hold_periods` periods (0: never hold).
     pub fn new(hold_periods: u32) -> Self {
         Self {
@@ -199,6 +237,19 @@ mod tests {
                 .input()
                 .is_none()
         );
+    }
+
+    #[test]
+    fn state_round_trips_infinite_ranges() {
+        let mut h = SensorHold::new(4);
+        h.fill(
+            [Some(f32::INFINITY), Some(2.0)],
+            [Some(c(0.1)), Some(c(0.2))],
+        );
+        h.fill([None, Some(2.0)], [Some(c(0.1)), None]);
+        let json = serde_json::to_string(&h.state()).unwrap();
+        let back = SensorHold::from_state(&serde_json::from_str(&json).unwrap());
+        assert_eq!(back, h);
     }
 
     #[test]
