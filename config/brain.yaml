@@ -41,7 +41,7 @@ brain:
       hold_periods: 5               # periods a lost sensor message is replaced by its channel's last reading (0 = never; past it the robot stops)
     decoding:
       base_speed: 0.2               # m/s, forward speed (TurtleBot3 Burger: 0.22 max): the network steers
-      turn_gain: 6.0                # rad/s per unit of smoothed (MR - ML) spikes per neuron per period
+      turn_gain: 20.0               # rad/s per unit of smoothed (MR - ML) spikes per neuron per period
       max_angular: 1.5              # rad/s, largest commanded turn rate
       smoothing: 0.3                # (0, 1], exponential smoothing of the spike difference per period
       # Speed governor (a collision monitor): the forward speed is scaled
@@ -52,7 +52,7 @@ brain:
     exploration:
       motor_bias: 3.0               # constant current into every motor neuron (both phases)
       train:                        # motor babbling, so the robot tries turns
-        group_std: 3.0              # std of the random extra current per motor group, redrawn every hold_ms
+        group_std: 6.0              # std of the random extra current per motor group, redrawn every hold_ms
         hold_ms: 300                # ms a group draw is held
         neuron_std: 2.0             # per-ms Gaussian noise std on each motor neuron
       test:                         # background currents: the same law on both sides, no left/right bias
@@ -109,4 +109,4 @@ brain:
         decay_per_ms: 0.995          # factor per 1 ms applied to dopamine (Table 2)
         min: -1.0                    # dimensionless, lower bound of dopamine (punishment constant -1)
         max: 1.0                     # dimensionless, upper bound of dopamine (reward constant +1)
-      learning_rate: 1.0             # dimensionless, w += learning_rate * DA * eligibility (1 = the reference)
+      learning_rate: 0.002           # dimensionless, w += learning_rate * DA * eligibility (1 = the reference; 0.002 chosen on validation seeds, see README)

@@ -257,6 +257,11 @@ impl Running {
         &self.sim
     }
 
+    /// The brain node's handle (phase, state, snapshots).
+    pub fn brain(&self) -> &BrainHandle {
+        &self.brain
+    }
+
     /// Runs one phase to its end: `budget_s` of training, or `episodes`
     /// testing episodes.
     pub async fn phase(
