@@ -20,7 +20,11 @@ fn json(args: &[&str]) -> serde_json::Value {
 }
 
 fn reference(name: &str) -> serde_json::Value {
-    let path = format!("{}/../shared/reference/{name}", env!("CARGO_MANIFEST_DIR"));
+    // In-repo copies of `shared/reference/`.
+    let path = format!(
+        "{}/crates/spiking/tests/reference/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).unwrap()
 }

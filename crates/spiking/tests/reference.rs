@@ -6,10 +6,8 @@ use snn_nav_spiking::{Engine, IzhikevichParams};
 const ENGINES: [Engine; 2] = [Engine::Dense, Engine::Lazy];
 
 fn reference(name: &str) -> serde_json::Value {
-    let path = format!(
-        "{}/../../../shared/reference/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    // In-repo copies of `shared/reference/` (see tests/reference/README.md).
+    let path = format!("{}/tests/reference/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).unwrap()
 }
