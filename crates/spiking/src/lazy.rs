@@ -882,6 +882,9 @@ impl LazyEngine {
     }
 
     /// Weights (`w`) or eligibilities brought to the present, row-major.
+    // Inlined into the `target_feature` entry points, as `restart_inner`:
+    // otherwise the SIMD intrinsics stay out-of-line calls.
+    #[inline(always)]
     fn synced_copy<V: Lanes>(&self, want_w: bool) -> Vec<f64> {
         let mut e = self.clone();
         e.fill_dg0();
