@@ -53,10 +53,10 @@ brain:
       motor_bias: 3.0               # constant current into every motor neuron (both phases)
       train:                        # motor babbling, so the robot tries turns
         group_std: 6.0              # std of the random extra current per motor group, redrawn every hold_ms
-        hold_ms: 300                # ms a group draw is held
+        hold_ms: 150                # ms a group draw is held (150 chosen on validation seeds, see README)
         neuron_std: 2.0             # per-ms Gaussian noise std on each motor neuron
       test:                         # background currents: the same law on both sides, no left/right bias
-        group_std: 1.5
+        group_std: 3.0              # (3.0 chosen on validation seeds, see README)
         hold_ms: 500
         neuron_std: 2.0
     learning:
