@@ -83,10 +83,30 @@ async fn lockstep_forward_motion_then_collision() {
     let mut at_1s = None;
     let mut start_x = None;
     let mut odom_stream = Box::pin(odom.async_stream());
+    let collision = || {
+        got_events
+            .lock()
+            .unwrap()
+            .iter()
+            .find(|e| e.event == EpisodeEvent::COLLIDED)
+            .cloned()
+    };
+    let mut quiet = Duration::ZERO;
     let collided = loop {
-        let next = tokio::time::timeout(Duration::from_secs(20), odom_stream.next())
-            .await
-            .expect("odometry keeps coming");
+        // After the collision the simulator has no further scenario and
+        // publishes no more frames, and the (reliable) event may arrive
+        // after the last (best-effort) odometry: check it when odometry
+        // pauses too.
+        let step = Duration::from_millis(500);
+        let Ok(next) = tokio::time::timeout(step, odom_stream.next()).await else {
+            if let Some(e) = collision() {
+                break e;
+            }
+            quiet += step;
+            assert!(quiet < Duration::from_secs(20), "odometry stopped coming");
+            continue;
+        };
+        quiet = Duration::ZERO;
         let (o, _) = next.unwrap().unwrap();
         let t = stamp_ns(&o);
         if last_stamp.is_some_and(|l| t <= l) {
@@ -98,13 +118,8 @@ async fn lockstep_forward_motion_then_collision() {
         if t == 1_000_000_000 {
             at_1s = Some(o.pose.pose.position.x);
         }
-        if let Some(e) = got_events
-            .lock()
-            .unwrap()
-            .iter()
-            .find(|e| e.event == EpisodeEvent::COLLIDED)
-        {
-            break e.clone();
+        if let Some(e) = collision() {
+            break e;
         }
         cmd.publish(twist(0.2, 0.0)).unwrap();
         assert!(t < 30_000_000_000, "no collision within 30 simulated s");
