@@ -4,7 +4,7 @@
 mod common;
 
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use common::{client_node, context, corridor_scenario, wait_for, write_scenarios};
 use futures::StreamExt;
@@ -91,7 +91,7 @@ async fn lockstep_forward_motion_then_collision() {
             .find(|e| e.event == EpisodeEvent::COLLIDED)
             .cloned()
     };
-    let mut quiet = Duration::ZERO;
+    let mut last_odom = Instant::now();
     let collided = loop {
         // After the collision the simulator has no further scenario and
         // publishes no more frames, and the (reliable) event may arrive
@@ -102,11 +102,13 @@ async fn lockstep_forward_motion_then_collision() {
             if let Some(e) = collision() {
                 break e;
             }
-            quiet += step;
-            assert!(quiet < Duration::from_secs(20), "odometry stopped coming");
+            assert!(
+                last_odom.elapsed() < Duration::from_secs(20),
+                "odometry stopped coming"
+            );
             continue;
         };
-        quiet = Duration::ZERO;
+        last_odom = Instant::now();
         let (o, _) = next.unwrap().unwrap();
         let t = stamp_ns(&o);
         if last_stamp.is_some_and(|l| t <= l) {
