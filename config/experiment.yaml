@@ -22,6 +22,9 @@ launcher:
       every_episodes: 10            # count, training episodes between checkpoints (0 = off; --checkpoint-every-episodes)
       every_sim_seconds: 0.0        # s (simulated), training time between checkpoints (0 = off); either one makes one due
       keep: 3                       # count, newest checkpoints kept (at least 2, so a torn newest one has a predecessor)
+    # How `snn-nav run` runs the nodes over DDS.
+    dds:
+      single_core: true             # bool, every thread of the lockstep experiment (both nodes' DDS participants, the runtime) on one CPU: the chain is serial, and cross-core wake-ups cost more than they give (README, "Benchmarks and long runs")
     # Baselines on the same scenarios (crate snn-nav-experiment).
     baselines:
       braitenberg:                  # hand-wired vehicle through the brain's encoding and decoding

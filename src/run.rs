@@ -51,10 +51,6 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         Some(s) => DdsScope::parse(s)?,
         None => DdsScope::from_env()?,
     };
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()?;
     let t0 = Instant::now();
     writeln!(
         out,
@@ -70,7 +66,7 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         scope: scope.clone(),
         namespace: args.namespace.clone(),
     };
-    let result = rt.block_on(dds::run_dds(&c, &place, args.quiet))?;
+    let result = dds::run_dds_blocking(&c, &place, args.quiet)?;
     let wall = t0.elapsed().as_secs_f64();
     let sim = result.train.sim_seconds + result.test.sim_seconds;
     report::print_result(out, &result)?;

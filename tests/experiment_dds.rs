@@ -1,11 +1,13 @@
 //! The experiment over DDS (both nodes in one process, lockstep) gives the
-//! same episodes as the same experiment in-process, seed for seed.
+//! same episodes as the same experiment in-process, seed for seed. The DDS
+//! side runs as `snn-nav run` runs it (`dds::run_dds_blocking`: one
+//! thread, pinned to one CPU).
 
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::{Configs, dds};
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn dds_lockstep_and_in_process_give_the_same_episodes() {
+#[test]
+fn dds_lockstep_and_in_process_give_the_same_episodes() {
     let overrides = [
         "launcher:protocol.train.sim_seconds:=40.0".to_owned(),
         "launcher:protocol.test.episodes:=3".into(),
@@ -13,19 +15,15 @@ async fn dds_lockstep_and_in_process_give_the_same_episodes() {
         "launcher:seed:=5".into(),
     ];
     let c = Configs::load(&[], &overrides).unwrap();
-    let dds = dds::run_dds(&c, &dds::Placement::loopback(31), true)
-        .await
-        .unwrap();
+    assert!(c.launcher.dds.single_core, "the shipped setting");
+    let dds = dds::run_dds_blocking(&c, &dds::Placement::loopback(31), true).unwrap();
     let mut brain = BrainController::new(
         c.brain.brain_config(),
         c.launcher.seed,
         c.launcher.protocol.record.raster_seconds,
     )
     .unwrap();
-    let local =
-        tokio::task::spawn_blocking(move || run_experiment(&c.setup(), &mut brain, true).unwrap())
-            .await
-            .unwrap();
+    let local = run_experiment(&c.setup(), &mut brain, true).unwrap();
     assert!(!local.train.episodes.is_empty());
     assert_eq!(local.test.episodes.len(), 3);
     for (phase, a, b) in [

@@ -41,22 +41,22 @@ fn main() {
         let r = run_experiment(&c.setup(), &mut brain, true).unwrap();
         local.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
     }
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()
-        .unwrap();
     let mut over_dds = Vec::new();
     for k in 0..REPS {
         let t0 = Instant::now();
-        let r = rt
-            .block_on(dds::run_dds(
-                &c,
-                &dds::Placement::loopback(90 + k as u16),
-                true,
-            ))
-            .unwrap();
+        // As `snn-nav run` runs it (`launcher.dds.single_core`).
+        let r = dds::run_dds_blocking(&c, &dds::Placement::loopback(90 + k as u16), true).unwrap();
         over_dds.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
+    }
+    // The same without the one-CPU pinning, for comparison.
+    let mut spread = c.clone();
+    spread.launcher.dds.single_core = false;
+    let mut over_dds_spread = Vec::new();
+    for k in 0..REPS {
+        let t0 = Instant::now();
+        let r =
+            dds::run_dds_blocking(&spread, &dds::Placement::loopback(93 + k as u16), true).unwrap();
+        over_dds_spread.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
     }
     let (m, lo, hi) = median(local);
     println!(
@@ -66,5 +66,10 @@ fn main() {
     println!(
         "DDS lockstep experiment: median {m2:.0}x real time (min {lo2:.0}, max {hi2:.0}; node start-up included)"
     );
+    let (m3, lo3, hi3) = median(over_dds_spread);
+    println!(
+        "DDS lockstep experiment, threads free to use every CPU (launcher.dds.single_core false): median {m3:.0}x (min {lo3:.0}, max {hi3:.0})"
+    );
     println!("ratio in-process / DDS: {:.1}", m / m2);
+    println!("ratio DDS one CPU / every CPU: {:.2}", m2 / m3);
 }

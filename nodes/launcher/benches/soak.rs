@@ -30,11 +30,13 @@ fn main() {
         &["launcher:protocol.record.raster_seconds:=0.0".to_owned()],
     )
     .expect("shipped configs");
-    let rt = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(2)
-        .enable_all()
-        .build()
-        .unwrap();
+    // As `snn-nav run` runs the nodes (see `dds::run_dds_blocking`).
+    let _pinned = c
+        .launcher
+        .dds
+        .single_core
+        .then(|| snn_nav_launcher::affinity::pin_to_one_cpu().unwrap());
+    let rt = dds::lockstep_runtime().unwrap();
     rt.block_on(async {
         let mut r = dds::start(&c, &dds::Placement::loopback(95)).await.unwrap();
         let sim = r.simulator().clone();

@@ -23,6 +23,18 @@ pub struct LauncherParams {
     pub baselines: BaselinesConfig,
     /// Training checkpoints of `snn-nav experiment`.
     pub checkpoint: CheckpointParams,
+    /// How `snn-nav run` runs the nodes over DDS.
+    pub dds: DdsRunParams,
+}
+
+/// How `snn-nav run` runs the two nodes over DDS (`launcher.dds` in
+/// `config/experiment.yaml`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DdsRunParams {
+    /// Run every thread of the lockstep experiment on one CPU (see
+    /// [`crate::affinity`]).
+    pub single_core: bool,
 }
 
 /// When `snn-nav experiment --checkpoint-dir` writes training checkpoints

@@ -432,6 +432,35 @@ impl Running {
     }
 }
 
+/// The runtime the nodes' tasks run on in lockstep: one thread. The tasks
+/// take turns anyway (each period waits for the other node), and a
+/// multi-threaded runtime only adds wake-ups between its workers
+/// (measured on the 2-core CI machine, one run each, every thread on one
+/// CPU: 55x real time with two workers, 77x with one thread).
+pub fn lockstep_runtime() -> std::io::Result<tokio::runtime::Runtime> {
+    tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+}
+
+/// [`run_dds`] as the main job runs it: on [`lockstep_runtime`], and, when
+/// `launcher.dds.single_core` is on, with every thread it creates on one
+/// CPU ([`crate::affinity`]); the calling thread gets its CPUs back
+/// afterwards.
+pub fn run_dds_blocking(
+    c: &Configs,
+    place: &Placement,
+    quiet: bool,
+) -> anyhow::Result<ExperimentResult> {
+    let _pinned = if c.launcher.dds.single_core {
+        Some(crate::affinity::pin_to_one_cpu().context("pinning the experiment to one CPU")?)
+    } else {
+        None
+    };
+    let rt = lockstep_runtime().context("starting the async runtime")?;
+    rt.block_on(run_dds(c, place, quiet))
+}
+
 /// The whole experiment over DDS.
 pub async fn run_dds(
     c: &Configs,

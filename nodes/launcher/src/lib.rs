@@ -2,8 +2,9 @@
 //! over DDS and runs the paper's experiment ([`dds`]), loads every node's
 //! parameters ([`configs`]), and writes the results ([`report`]).
 
+pub mod affinity;
 pub mod configs;
 pub mod dds;
 pub mod report;
 
-pub use configs::{Configs, LauncherParams};
+pub use configs::{Configs, DdsRunParams, LauncherParams};

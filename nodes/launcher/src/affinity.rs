@@ -1,0 +1,111 @@
+//! Running the lockstep experiment on one CPU.
+//!
+//! In lockstep the two nodes hand each control period back and forth: the
+//! simulator's frame goes to its DDS thread, over loopback to the brain's
+//! DDS thread, to the brain's task, and the command comes back the same
+//! way. The chain is serial, so a second core adds no throughput; what it
+//! adds is cross-core wake-ups, and on a virtual machine each of those is
+//! an inter-processor interrupt through the hypervisor that costs more
+//! than a period's computation. Measured on the 2-core CI machine (one
+//! run, `snn-nav run` with 100 simulated s of training): 35x real time
+//! spread over both cores, 77x with every thread on one.
+//!
+//! A thread inherits the affinity of the thread that creates it, so
+//! [`pin_to_one_cpu`] is called before the runtime and the DDS
+//! participants (and their threads) exist; dropping the guard gives the
+//! calling thread its previous CPUs back (threads created in between keep
+//! the one CPU).
+
+use std::io;
+
+/// Restores the calling thread's previous CPU set when dropped.
+#[derive(Debug)]
+pub struct Pinned {
+    #[cfg(target_os = "linux")]
+    previous: nix::sched::CpuSet,
+    /// The CPU the thread was pinned to (`None`: left as it was).
+    cpu: Option<usize>,
+}
+
+impl Pinned {
+    /// The CPU the thread was pinned to, or `None` where pinning is not
+    /// supported (then nothing changed).
+    pub fn cpu(&self) -> Option<usize> {
+        self.cpu
+    }
+}
+
+/// Pins the calling thread (and every thread it creates from now on) to
+/// one CPU of its current set: the one it is running on, so that
+/// concurrent runs spread over the machine as the scheduler placed them.
+/// A no-op outside Linux.
+#[cfg(target_os = "linux")]
+pub fn pin_to_one_cpu() -> io::Result<Pinned> {
+    use nix::sched::{CpuSet, sched_getaffinity, sched_getcpu, sched_setaffinity};
+    use nix::unistd::Pid;
+    let me = Pid::from_raw(0);
+    let previous = sched_getaffinity(me).map_err(io::Error::from)?;
+    let allowed = |c: usize| previous.is_set(c).unwrap_or(false);
+    let cpu = match sched_getcpu() {
+        Ok(c) if allowed(c) => c,
+        _ => (0..CpuSet::count())
+            .find(|&c| allowed(c))
+            .ok_or_else(|| io::Error::other("the thread's CPU set is empty"))?,
+    };
+    let mut one = CpuSet::new();
+    one.set(cpu).map_err(io::Error::from)?;
+    sched_setaffinity(me, &one).map_err(io::Error::from)?;
+    Ok(Pinned {
+        previous,
+        cpu: Some(cpu),
+    })
+}
+
+/// Pins the calling thread to one CPU (a no-op outside Linux).
+#[cfg(not(target_os = "linux"))]
+pub fn pin_to_one_cpu() -> io::Result<Pinned> {
+    Ok(Pinned { cpu: None })
+}
+
+#[cfg(target_os = "linux")]
+impl Drop for Pinned {
+    fn drop(&mut self) {
+        if self.cpu.is_some() {
+            // Best effort: failing to widen again only costs speed.
+            let _ = nix::sched::sched_setaffinity(nix::unistd::Pid::from_raw(0), &self.previous);
+        }
+    }
+}
+
+#[cfg(all(test, target_os = "linux"))]
+mod tests {
+    use super::*;
+    use nix::sched::{CpuSet, sched_getaffinity};
+    use nix::unistd::Pid;
+
+    fn cpus() -> Vec<usize> {
+        let set = sched_getaffinity(Pid::from_raw(0)).unwrap();
+        (0..CpuSet::count())
+            .filter(|&c| set.is_set(c).unwrap())
+            .collect()
+    }
+
+    #[test]
+    fn pins_new_threads_to_one_cpu_and_restores_the_caller() {
+        // Affinity is per thread: a thread of its own leaves the test
+        // harness's threads alone.
+        std::thread::spawn(|| {
+            let before = cpus();
+            let pinned = pin_to_one_cpu().unwrap();
+            let cpu = pinned.cpu().unwrap();
+            assert!(before.contains(&cpu));
+            assert_eq!(cpus(), vec![cpu]);
+            let child = std::thread::spawn(cpus).join().unwrap();
+            assert_eq!(child, vec![cpu], "a new thread inherits the one CPU");
+            drop(pinned);
+            assert_eq!(cpus(), before);
+        })
+        .join()
+        .unwrap();
+    }
+}
