@@ -849,14 +849,26 @@ impl LazyEngine {
     }
 
     fn fill_dg0(&mut self) {
+        let mut dg0 = std::mem::replace(&mut self.dg0, AVec::zeros(0));
+        self.dg0_into(&mut dg0);
+        self.dg0 = dg0;
+    }
+
+    /// The `dg0` scratch's values (`G[k] − G[K0]` per column) into `out`.
+    fn dg0_into(&self, out: &mut [f64]) {
         let gn = self.win.g[self.win.k as usize];
-        for (d, &g0) in self.dg0.iter_mut().zip(&self.rec_g[..self.npad]) {
+        for (d, &g0) in out.iter_mut().zip(&self.rec_g[..self.npad]) {
             *d = gn - g0;
         }
     }
 
     /// Everything but the lines, borrowed.
     fn view(&self) -> View<'_> {
+        self.view_with(&self.dg0)
+    }
+
+    /// [`Self::view`] with another `dg0` scratch.
+    fn view_with<'a>(&'a self, dg0: &'a [f64]) -> View<'a> {
         View {
             rule: &self.rule,
             win: &self.win,
@@ -868,7 +880,7 @@ impl LazyEngine {
                 b: &self.col_b,
                 rec_c: &self.rec_c,
                 rec_g: &self.rec_g,
-                dg0: &self.dg0,
+                dg0,
                 lv: &self.lv,
                 npad: self.npad,
             },
@@ -886,21 +898,23 @@ impl LazyEngine {
     // otherwise the SIMD intrinsics stay out-of-line calls.
     #[inline(always)]
     fn synced_copy<V: Lanes>(&self, want_w: bool) -> Vec<f64> {
-        let mut e = self.clone();
-        e.fill_dg0();
+        // Its own `dg0` scratch, so that nothing of `self` changes (and
+        // nothing is cloned).
+        let mut dg0 = AVec::zeros(self.npad);
+        self.dg0_into(&mut dg0);
         let mut out = vec![0.0; self.n_pre * self.n_post];
         let n_post = self.n_post;
-        let v = e.view();
+        let v = self.view_with(&dg0);
         let mut put = |i: usize, b: usize, w: &[f64; LANE], el: &[f64; LANE]| {
             for l in 0..LANE.min(n_post - b * LANE) {
                 out[i * n_post + b * LANE + l] = if want_w { w[l] } else { el[l] };
             }
         };
         match (v.win.sign >= 0, v.rule.a_plus >= 0.0) {
-            (true, true) => v.each_synced::<V, true, true>(&e.syn, &mut put),
-            (true, false) => v.each_synced::<V, true, false>(&e.syn, &mut put),
-            (false, true) => v.each_synced::<V, false, true>(&e.syn, &mut put),
-            (false, false) => v.each_synced::<V, false, false>(&e.syn, &mut put),
+            (true, true) => v.each_synced::<V, true, true>(&self.syn, &mut put),
+            (true, false) => v.each_synced::<V, true, false>(&self.syn, &mut put),
+            (false, true) => v.each_synced::<V, false, true>(&self.syn, &mut put),
+            (false, false) => v.each_synced::<V, false, false>(&self.syn, &mut put),
         }
         out
     }
