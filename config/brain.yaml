@@ -57,7 +57,7 @@ brain:
         neuron_std: 2.0             # per-ms Gaussian noise std on each motor neuron
       test:                         # background currents: the same law on both sides, no left/right bias
         group_std: 3.0              # (3.0 chosen on validation seeds, see README)
-        hold_ms: 500
+        hold_ms: 300                # ms (300 chosen on validation seeds, see README)
         neuron_std: 2.0
     learning:
       reward_scale: 1.0             # multiplies every reward before it enters dopamine
