@@ -103,6 +103,14 @@ const RECORDS: usize = 4;
 /// A column sum above this restarts the window at the next step.
 const LEVEL_LIMIT: f64 = 256.0;
 
+/// The `dg0` scratch: `G[k] − G[K0]` per column, from the window's prefix
+/// sum now (`g_now`) and each column's `G[K0]`.
+fn dg0_values(g_now: f64, rec_g: &[f64], out: &mut [f64]) {
+    for (d, &g0) in out.iter_mut().zip(rec_g) {
+        *d = g_now - g0;
+    }
+}
+
 /// Rounds `n` up to a multiple of [`LANE`].
 pub(crate) fn padded(n: usize) -> usize {
     n.div_ceil(LANE) * LANE
@@ -849,17 +857,11 @@ impl LazyEngine {
     }
 
     fn fill_dg0(&mut self) {
-        let mut dg0 = std::mem::replace(&mut self.dg0, AVec::zeros(0));
-        self.dg0_into(&mut dg0);
-        self.dg0 = dg0;
-    }
-
-    /// The `dg0` scratch's values (`G[k] − G[K0]` per column) into `out`.
-    fn dg0_into(&self, out: &mut [f64]) {
-        let gn = self.win.g[self.win.k as usize];
-        for (d, &g0) in out.iter_mut().zip(&self.rec_g[..self.npad]) {
-            *d = gn - g0;
-        }
+        dg0_values(
+            self.win.g[self.win.k as usize],
+            &self.rec_g[..self.npad],
+            &mut self.dg0,
+        );
     }
 
     /// Everything but the lines, borrowed.
@@ -901,7 +903,11 @@ impl LazyEngine {
         // Its own `dg0` scratch, so that nothing of `self` changes (and
         // nothing is cloned).
         let mut dg0 = AVec::zeros(self.npad);
-        self.dg0_into(&mut dg0);
+        dg0_values(
+            self.win.g[self.win.k as usize],
+            &self.rec_g[..self.npad],
+            &mut dg0,
+        );
         let mut out = vec![0.0; self.n_pre * self.n_post];
         let n_post = self.n_post;
         let v = self.view_with(&dg0);

@@ -41,23 +41,22 @@ fn main() {
         let r = run_experiment(&c.setup(), &mut brain, true).unwrap();
         local.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
     }
-    let mut over_dds = Vec::new();
-    for k in 0..REPS {
-        let t0 = Instant::now();
-        // As `snn-nav run` runs it (`launcher.dds.single_core`).
-        let r = dds::run_dds_blocking(&c, &dds::Placement::loopback(90 + k as u16), true).unwrap();
-        over_dds.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
-    }
-    // The same without the one-CPU pinning, for comparison.
+    // As `snn-nav run` runs it (`launcher.dds.single_core`), then without
+    // the one-CPU pinning, for comparison; each run on a domain of its own.
+    let over = |c: &Configs, first_domain: u16| -> Vec<f64> {
+        (0..REPS as u16)
+            .map(|k| {
+                let t0 = Instant::now();
+                let place = dds::Placement::loopback(first_domain + k);
+                let r = dds::run_dds_blocking(c, &place, true).unwrap();
+                r.train.sim_seconds / t0.elapsed().as_secs_f64()
+            })
+            .collect()
+    };
+    let over_dds = over(&c, 90);
     let mut spread = c.clone();
     spread.launcher.dds.single_core = false;
-    let mut over_dds_spread = Vec::new();
-    for k in 0..REPS {
-        let t0 = Instant::now();
-        let r =
-            dds::run_dds_blocking(&spread, &dds::Placement::loopback(93 + k as u16), true).unwrap();
-        over_dds_spread.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
-    }
+    let over_dds_spread = over(&spread, 93);
     let (m, lo, hi) = median(local);
     println!(
         "in-process experiment: median {m:.0}x real time (min {lo:.0}, max {hi:.0}; {REPS} runs of {SIM_S} simulated s)"

@@ -31,11 +31,7 @@ fn main() {
     )
     .expect("shipped configs");
     // As `snn-nav run` runs the nodes (see `dds::run_dds_blocking`).
-    let _pinned = c
-        .launcher
-        .dds
-        .single_core
-        .then(|| snn_nav_launcher::affinity::pin_to_one_cpu().unwrap());
+    let _pinned = dds::pin_as_configured(&c).unwrap();
     let rt = dds::lockstep_runtime().unwrap();
     rt.block_on(async {
         let mut r = dds::start(&c, &dds::Placement::loopback(95)).await.unwrap();

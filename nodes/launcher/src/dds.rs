@@ -452,13 +452,20 @@ pub fn run_dds_blocking(
     place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
-    let _pinned = if c.launcher.dds.single_core {
-        Some(crate::affinity::pin_to_one_cpu().context("pinning the experiment to one CPU")?)
-    } else {
-        None
-    };
+    let _pinned = pin_as_configured(c)?;
     let rt = lockstep_runtime().context("starting the async runtime")?;
     rt.block_on(run_dds(c, place, quiet))
+}
+
+/// Pins the calling thread, and the threads it creates from now on, to one
+/// CPU when `launcher.dds.single_core` is on ([`crate::affinity`]); the
+/// guard restores the caller's CPUs.
+pub fn pin_as_configured(c: &Configs) -> anyhow::Result<Option<crate::affinity::Pinned>> {
+    if !c.launcher.dds.single_core {
+        return Ok(None);
+    }
+    let p = crate::affinity::pin_to_one_cpu().context("pinning the experiment to one CPU")?;
+    Ok(Some(p))
 }
 
 /// The whole experiment over DDS.
