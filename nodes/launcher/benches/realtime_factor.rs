@@ -5,8 +5,11 @@
 //!
 //! Each measurement trains for `SIM_S` simulated seconds (the paper's
 //! protocol with learning on) and is repeated `REPS` times; the median and
-//! the spread are printed. The machine is shared: compare the two figures
-//! of one run, not figures across runs.
+//! the spread are printed. In-process, the whole shipped experiment (1000
+//! simulated s of training, then 100 testing episodes) is measured too:
+//! the first seconds of training, with every weight still at its initial
+//! value, are the network's busiest. The machine is shared: compare the
+//! figures of one run, not figures across runs.
 
 use std::time::Instant;
 
@@ -34,13 +37,24 @@ fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` passes nothing
     // useful either: always run, it is short.
     let c = configs();
-    let mut local = Vec::new();
-    for _ in 0..REPS {
-        let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
-        let t0 = Instant::now();
-        let r = run_experiment(&c.setup(), &mut brain, true).unwrap();
-        local.push(r.train.sim_seconds / t0.elapsed().as_secs_f64());
-    }
+    let in_process = |c: &Configs| -> Vec<f64> {
+        (0..REPS)
+            .map(|_| {
+                let mut brain =
+                    BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
+                let t0 = Instant::now();
+                let r = run_experiment(&c.setup(), &mut brain, true).unwrap();
+                (r.train.sim_seconds + r.test.sim_seconds) / t0.elapsed().as_secs_f64()
+            })
+            .collect()
+    };
+    let local = in_process(&c);
+    let whole = Configs::load(
+        &[],
+        &["launcher:protocol.record.raster_seconds:=0.0".to_owned()],
+    )
+    .expect("shipped configs");
+    let local_whole = in_process(&whole);
     // As `snn-nav run` runs it (`launcher.dds.single_core`), then without
     // the one-CPU pinning, for comparison; each run on a domain of its own.
     let over = |c: &Configs, first_domain: u16| -> Vec<f64> {
@@ -60,6 +74,11 @@ fn main() {
     let (m, lo, hi) = median(local);
     println!(
         "in-process experiment: median {m:.0}x real time (min {lo:.0}, max {hi:.0}; {REPS} runs of {SIM_S} simulated s)"
+    );
+    let (mw, low, hiw) = median(local_whole);
+    println!(
+        "in-process, whole shipped experiment (training {:.0} simulated s + {} testing episodes): median {mw:.0}x (min {low:.0}, max {hiw:.0}; {REPS} runs)",
+        whole.launcher.protocol.train.sim_seconds, whole.launcher.protocol.test.episodes
     );
     let (m2, lo2, hi2) = median(over_dds);
     println!(
