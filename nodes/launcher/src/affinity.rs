@@ -70,10 +70,8 @@ pub fn pin_to_one_cpu() -> io::Result<Pinned> {
 #[cfg(target_os = "linux")]
 impl Drop for Pinned {
     fn drop(&mut self) {
-        if self.cpu.is_some() {
-            // Best effort: failing to widen again only costs speed.
-            let _ = nix::sched::sched_setaffinity(nix::unistd::Pid::from_raw(0), &self.previous);
-        }
+        // Best effort: failing to widen again only costs speed.
+        let _ = nix::sched::sched_setaffinity(nix::unistd::Pid::from_raw(0), &self.previous);
     }
 }
 
