@@ -117,8 +117,13 @@ async fn nodes_survive_crashes_and_restarts() {
         moving,
     )
     .await;
+    // A finished checkpoint, not the temporary file of one being written
+    // (killing the brain then would leave nothing to resume from).
     until("a checkpoint", Duration::from_secs(10), || {
-        std::fs::read_dir(&ckpt).is_ok_and(|d| d.count() > 0)
+        std::fs::read_dir(&ckpt).is_ok_and(|d| {
+            d.flatten()
+                .any(|e| e.path().extension().is_some_and(|x| x == "ckpt"))
+        })
     })
     .await;
 
