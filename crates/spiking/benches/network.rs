@@ -13,8 +13,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use snn_nav_spiking::Engine;
 use snn_nav_spiking::probe::{benchmark_network_with_gain, run_benchmark_protocol};
+use snn_nav_spiking::{Engine, Network, NetworkConfig, Noise};
 
 fn network(c: &mut Criterion) {
     let cases = [
@@ -44,5 +44,50 @@ fn network(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, network);
+/// The 1× network's 300 neurons alone, in the same protocol but without
+/// the projection: with their per-ms Gaussian noise, and without it (the
+/// noise std 0, so no draws). Subtracted from the full network's time,
+/// these split a simulated second into neuron update, noise and synapses.
+fn parts(c: &mut Criterion) {
+    let mut g = c.benchmark_group("network_1x_parts");
+    g.sample_size(30);
+    g.warm_up_time(Duration::from_secs(3));
+    g.measurement_time(Duration::from_secs(8));
+    for noisy in [true, false] {
+        let mut net = neurons_only(noisy);
+        run_benchmark_protocol(&mut net, 2000);
+        let name = if noisy {
+            "neurons_and_noise_1s"
+        } else {
+            "neurons_1s"
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                run_benchmark_protocol(&mut net, 1000);
+                black_box(net.time_ms())
+            })
+        });
+    }
+    g.finish();
+}
+
+/// The benchmark network of `probe` with its projection removed, and with
+/// or without the noise.
+fn neurons_only(noisy: bool) -> Network {
+    let mut cfg = NetworkConfig::scaled(100, 200);
+    cfg.projections.clear();
+    let mut net = Network::with_engine(&cfg, 1, Engine::Lazy).expect("valid config");
+    let sensory = net.population("sensory").expect("scaled() has it");
+    let motor = net.population("motor").expect("scaled() has it");
+    let drive: Vec<f64> = (0..100).map(|k| 6.0 + 0.1 * k as f64).collect();
+    net.set_neuron_currents(sensory, &drive).expect("finite");
+    net.set_neuron_currents(motor, &[4.0; 200]).expect("finite");
+    let std = if noisy { 3.0 } else { 0.0 };
+    for p in [sensory, motor] {
+        net.set_noise(p, Noise { mean: 0.0, std }).expect("finite");
+    }
+    net
+}
+
+criterion_group!(benches, network, parts);
 criterion_main!(benches);
