@@ -537,9 +537,18 @@ mod tests {
         portable.force_portable();
         let mut avx2 = lazy.clone();
         avx2.force_avx2_at_most();
+        // The general fold everywhere, also in windows of zero increments
+        // (frozen, or no dopamine), where the others take a shortcut.
+        let mut general = lazy.clone();
+        general.force_general_fold();
         let np = padded(n_post);
-        let (mut sa, mut sb, mut sc, mut sd) =
-            (vec![0.0; np], vec![0.0; np], vec![0.0; np], vec![0.0; np]);
+        let (mut sa, mut sb, mut sc, mut sd, mut sg) = (
+            vec![0.0; np],
+            vec![0.0; np],
+            vec![0.0; np],
+            vec![0.0; np],
+            vec![0.0; np],
+        );
         let mut x_pre = vec![0.0; n_pre];
         let mut x_post = vec![0.0; np];
         let mut da: f64 = 0.0;
@@ -566,16 +575,17 @@ mod tests {
                 .filter(|&j| rng.next() < if on { post_rate[j] } else { 0.01 })
                 .map(|j| j as u32)
                 .collect();
-            for s in [&mut sa, &mut sb, &mut sc, &mut sd] {
+            for s in [&mut sa, &mut sb, &mut sc, &mut sd, &mut sg] {
                 s.fill(0.0);
             }
             dense.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sa);
             lazy.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sb);
             portable.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sc);
             avx2.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sd);
+            general.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sg);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
             assert!(
-                bits(&sb) == bits(&sc) && bits(&sb) == bits(&sd),
+                bits(&sb) == bits(&sc) && bits(&sb) == bits(&sd) && bits(&sb) == bits(&sg),
                 "seed {seed} t {t}: paths"
             );
             for j in 0..n_post {
@@ -600,6 +610,7 @@ mod tests {
                 lazy.update(t, inc);
                 portable.update(t, inc);
                 avx2.update(t, inc);
+                general.update(t, inc);
             }
             for x in x_pre.iter_mut().chain(x_post.iter_mut()) {
                 *x = flush(*x * rule.trace_decay);
@@ -621,6 +632,11 @@ mod tests {
                 assert!(
                     bits(&eb) == bits(&portable.eligibility()),
                     "seed {seed} t {t}: paths"
+                );
+                assert!(
+                    bits(&wb) == bits(&general.weights())
+                        && bits(&eb) == bits(&general.eligibility()),
+                    "seed {seed} t {t}: the zero-increment shortcut"
                 );
                 for k in 0..wa.len() {
                     let d = (wa[k] - wb[k]).abs();

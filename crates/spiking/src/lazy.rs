@@ -59,6 +59,15 @@
 //! x_post_j × D^(−n)`, then `syn_j += gain × w`. Non-plastic projections
 //! only deliver.
 //!
+//! **Windows of zero increments** (learning frozen, or no dopamine): a
+//! window holds increments of one sign, and a zero increment after
+//! nonzero ones restarts it, so in a window whose sign is still 0 every
+//! `G[k]` is exactly 0: `T` and `Q` vanish and the clipping gives `w`
+//! back, bit for bit. Its folds then compute only `F` (and a touch skips
+//! the `dg0` scratch): the testing phase's synapse work is the eligibility
+//! and the delivery. A test runs every randomised protocol with and
+//! without this shortcut and compares all the bits.
+//!
 //! **Windows.** Every W updates (`D^(−W) ≤ 32`, at most 64), after at
 //! most `L` steps (`td^(−L) ≤ 32`), when a column sum passes 256, and
 //! before an update whose `inc` has the sign opposite to the window's,
@@ -182,6 +191,21 @@ struct Window {
     /// Row k (`npad` values): each column's sum `CA` when update k−1 was
     /// done, i.e. the level that update k−1 saw (row 0 is zero).
     hist: AVec,
+    /// Tests: never take the fold's shortcut for windows of zero
+    /// increments (they compare it with the general fold bit for bit).
+    #[cfg(test)]
+    general_fold: bool,
+}
+
+impl Window {
+    /// Whether the fold's zero-increment shortcut is off (tests only).
+    #[inline(always)]
+    fn general_fold(&self) -> bool {
+        #[cfg(test)]
+        return self.general_fold;
+        #[cfg(not(test))]
+        false
+    }
 }
 
 /// See the module documentation.
@@ -238,6 +262,9 @@ struct RowSc {
     dgm: f64,
     w_min: f64,
     w_max: f64,
+    /// The window has had only zero increments (frozen, or no dopamine):
+    /// `G ≡ 0`, so every fold leaves `w` as it is, bit for bit.
+    still: bool,
 }
 
 /// What the slow (exact, per-update) path of a line needs.
@@ -582,6 +609,14 @@ fn fold_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool
     deep: &Deep,
 ) -> (V, V) {
     let (ar, nar) = row_factors::<V, MASKED>(sc.ar, pr);
+    if sc.still {
+        // G ≡ 0 in this window (a window holds increments of one sign, a
+        // zero one after others restarts it): the unclipped change T and
+        // the post-crossing part Q are zeros, the clipping gives w back, so
+        // the general fold below returns w bit for bit; only F changes.
+        let da = V::load(col.a).sub(V::load(part(ln, 2)));
+        return (V::load(part(ln, 0)), ar.fma(da, V::load(part(ln, 1))));
+    }
     let (ca, cb) = (V::load(col.a), V::load(col.b));
     let (c0, dg0) = (V::load(col.c0), V::load(col.dg0));
     let r = fold::<V, INC_POS, APOS>(ln, ar, nar, ca, cb, c0, dg0, sc);
@@ -746,6 +781,8 @@ impl LazyEngine {
                 tinv: tpow.iter().map(|p| 1.0 / p).collect(),
                 tpow,
                 hist: AVec::zeros((len.max(1) + 1) * npad),
+                #[cfg(test)]
+                general_fold: false,
             },
             isa: detect(),
         }
@@ -838,6 +875,13 @@ impl LazyEngine {
         let (w, el) = (e.weights(), e.eligibility());
         crate::engine::check_weights(&w, &el, &rule, exists)?;
         Ok(e)
+    }
+
+    /// Never takes the fold's zero-increment shortcut (tests compare the
+    /// two bit for bit).
+    #[cfg(test)]
+    pub(crate) fn force_general_fold(&mut self) {
+        self.win.general_fold = true;
     }
 
     /// Uses only the portable code paths (tests compare them with the
@@ -1017,13 +1061,20 @@ impl LazyEngine {
         }
         let lvs = self.rule.a_minus * self.win.pinv[k];
         let n = self.npad;
-        for ((lv, dg0), (&x, &g0)) in self.lv[..n]
-            .iter_mut()
-            .zip(&mut self.dg0[..n])
-            .zip(x_post[..n].iter().zip(&self.rec_g[..n]))
-        {
-            *lv = lvs * x;
-            *dg0 = gk - g0;
+        if self.win.sign == 0 && !self.win.general_fold() {
+            // The folds of a window of zero increments read no `dg0`.
+            for (lv, &x) in self.lv[..n].iter_mut().zip(&x_post[..n]) {
+                *lv = lvs * x;
+            }
+        } else {
+            for ((lv, dg0), (&x, &g0)) in self.lv[..n]
+                .iter_mut()
+                .zip(&mut self.dg0[..n])
+                .zip(x_post[..n].iter().zip(&self.rec_g[..n]))
+            {
+                *lv = lvs * x;
+                *dg0 = gk - g0;
+            }
         }
         let syn = &mut syn[..self.npad];
         let mut lines = std::mem::take(&mut self.syn);
@@ -1096,6 +1147,7 @@ impl View<'_> {
             dgm: gn - self.row_g[i],
             w_min: self.rule.w_min,
             w_max: self.rule.w_max,
+            still: self.win.sign == 0 && !self.win.general_fold(),
         }
     }
 
