@@ -203,6 +203,9 @@ pub struct BrainController {
     brain: Brain,
     name: String,
     recorder: Recorder,
+    /// The group means sampled in the current testing phase: its weights
+    /// are frozen (bit-identical throughout), so one sample serves them all.
+    frozen_means: Option<GroupMeans>,
 }
 
 impl BrainController {
@@ -223,6 +226,7 @@ impl BrainController {
             brain,
             name: name.into(),
             recorder: Recorder::new(raster_seconds, period),
+            frozen_means: None,
         }
     }
 
@@ -235,8 +239,10 @@ impl BrainController {
         &self.brain
     }
 
-    /// The brain, mutably.
+    /// The brain, mutably (forgets the testing phase's cached group
+    /// means: the caller may change anything).
     pub fn brain_mut(&mut self) -> &mut Brain {
+        self.frozen_means = None;
         &mut self.brain
     }
 }
@@ -248,6 +254,7 @@ impl Controller for BrainController {
 
     fn set_phase(&mut self, phase: Phase) -> Result<(), ExperimentError> {
         self.brain.set_phase(phase)?;
+        self.frozen_means = None;
         let t = self.time_s();
         self.recorder.phase_started(&mut self.brain, t);
         Ok(())
@@ -267,7 +274,14 @@ impl Controller for BrainController {
     }
 
     fn group_weights(&mut self) -> Option<GroupMeans> {
-        Some(self.brain.group_weights())
+        if self.brain.phase() != Phase::Test {
+            return Some(self.brain.group_weights());
+        }
+        Some(
+            self.frozen_means
+                .get_or_insert_with(|| self.brain.group_weights())
+                .clone(),
+        )
     }
 
     fn take_records(&mut self) -> Option<Records> {
@@ -307,6 +321,7 @@ impl Controller for BrainController {
         let rec: snn_nav_brain::record::RecorderState =
             serde_json::from_slice(rec).map_err(|e| bad(format!("recorder state: {e}")))?;
         self.brain = Brain::decode(self.brain.config().clone(), brain)?;
+        self.frozen_means = None;
         self.recorder = Recorder::restore(rec);
         Ok(())
     }

@@ -1,70 +1,14 @@
 //! Training checkpoints: resuming from any checkpoint ends with exactly the
 //! results of the run it was taken from.
 
+mod common;
+
+use common::{brain, setup};
 use snn_nav_brain::BrainConfig;
 use snn_nav_experiment::checkpoint::{
     CheckpointPolicy, Checkpoints, TrainCheckpoint, run_experiment_checkpointed,
 };
-use snn_nav_experiment::{
-    BrainController, ExperimentResult, Protocol, RecordProtocol, Setup, TestProtocol,
-    TrainProtocol, run_experiment,
-};
-use snn_nav_params::{ParamFile, shipped};
-use snn_nav_session::{FaultConfig, SessionConfig};
-
-fn setup() -> (Setup, BrainConfig) {
-    let sim = ParamFile::parse(shipped::SIMULATOR, "config/simulator.yaml")
-        .unwrap()
-        .node_params("/", "simulator")
-        .unwrap();
-    let b = ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
-        .unwrap()
-        .node_params("/", "brain")
-        .unwrap();
-    let brain = BrainConfig {
-        network: b.deserialize_at(&["network"]).unwrap(),
-        groups: b.deserialize_at(&["groups"]).unwrap(),
-        encoding: b.deserialize_at(&["encoding"]).unwrap(),
-        decoding: b.deserialize_at(&["decoding"]).unwrap(),
-        exploration: b.deserialize_at(&["exploration"]).unwrap(),
-        learning: b.deserialize_at(&["learning"]).unwrap(),
-    };
-    let setup = Setup {
-        world: sim.deserialize_at(&["world"]).unwrap(),
-        reward: sim.deserialize_at(&["reward"]).unwrap(),
-        session: SessionConfig {
-            control_period: 0.01,
-            noise_seed: 7,
-            // Faults on, so that their generator and the latency queue
-            // are part of what must be resumed.
-            faults: FaultConfig {
-                sensor_drop: 0.05,
-                sensor_delay: 2,
-                seed: 5,
-            },
-        },
-        protocol: Protocol {
-            train: TrainProtocol {
-                sim_seconds: 300.0,
-                scenario_seed: 1001,
-            },
-            test: TestProtocol {
-                episodes: 2,
-                scenario_seed: 2002,
-            },
-            record: RecordProtocol {
-                trajectory_every: 10,
-                weights_every: 1.0,
-                raster_seconds: 2.0,
-            },
-        },
-    };
-    (setup, brain)
-}
-
-fn brain(cfg: &BrainConfig) -> BrainController {
-    BrainController::new(cfg.clone(), 1, 2.0).unwrap()
-}
+use snn_nav_experiment::{ExperimentResult, Setup, run_experiment};
 
 /// A run that checkpoints at every episode start, and its checkpoints.
 fn checkpointed(

@@ -1,0 +1,65 @@
+//! The shipped configuration as the experiment tests use it: a short
+//! protocol (300 s of training, 2 testing episodes) with sensor faults on.
+
+use snn_nav_brain::BrainConfig;
+use snn_nav_experiment::{
+    BrainController, Protocol, RecordProtocol, Setup, TestProtocol, TrainProtocol,
+};
+use snn_nav_params::{ParamFile, shipped};
+use snn_nav_session::{FaultConfig, SessionConfig};
+
+/// The shipped world, reward and brain with the short protocol.
+pub fn setup() -> (Setup, BrainConfig) {
+    let sim = ParamFile::parse(shipped::SIMULATOR, "config/simulator.yaml")
+        .unwrap()
+        .node_params("/", "simulator")
+        .unwrap();
+    let b = ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
+        .unwrap()
+        .node_params("/", "brain")
+        .unwrap();
+    let brain = BrainConfig {
+        network: b.deserialize_at(&["network"]).unwrap(),
+        groups: b.deserialize_at(&["groups"]).unwrap(),
+        encoding: b.deserialize_at(&["encoding"]).unwrap(),
+        decoding: b.deserialize_at(&["decoding"]).unwrap(),
+        exploration: b.deserialize_at(&["exploration"]).unwrap(),
+        learning: b.deserialize_at(&["learning"]).unwrap(),
+    };
+    let setup = Setup {
+        world: sim.deserialize_at(&["world"]).unwrap(),
+        reward: sim.deserialize_at(&["reward"]).unwrap(),
+        session: SessionConfig {
+            control_period: 0.01,
+            noise_seed: 7,
+            // Faults on, so that their generator and the latency queue
+            // are part of what must be resumed.
+            faults: FaultConfig {
+                sensor_drop: 0.05,
+                sensor_delay: 2,
+                seed: 5,
+            },
+        },
+        protocol: Protocol {
+            train: TrainProtocol {
+                sim_seconds: 300.0,
+                scenario_seed: 1001,
+            },
+            test: TestProtocol {
+                episodes: 2,
+                scenario_seed: 2002,
+            },
+            record: RecordProtocol {
+                trajectory_every: 10,
+                weights_every: 1.0,
+                raster_seconds: 2.0,
+            },
+        },
+    };
+    (setup, brain)
+}
+
+/// A fresh brain controller (seed 1, 2 s rasters).
+pub fn brain(cfg: &BrainConfig) -> BrainController {
+    BrainController::new(cfg.clone(), 1, 2.0).unwrap()
+}
