@@ -227,6 +227,8 @@ pub struct Brain {
     baseline: f64,
     last_counts: [u64; 2],
     ticks: u64,
+    /// Scratch: the network's group spike counts of the last period.
+    counts: Vec<u64>,
 }
 
 fn group(net: &Network, role: &'static str, name: &str) -> Result<GroupId, BrainError> {
@@ -292,6 +294,7 @@ impl Brain {
             baseline: 0.0,
             last_counts: [0; 2],
             ticks: 0,
+            counts: Vec::new(),
         };
         b.set_phase(Phase::Train)?;
         Ok(b)
@@ -400,8 +403,13 @@ impl Brain {
             left -= chunk;
             self.babble_left_ms -= chunk;
         }
-        let counts = self.net.take_group_spike_counts();
-        let c = self.groups.motor.map(|g| counts.of(g).unwrap_or(0));
+        let mut counts = std::mem::take(&mut self.counts);
+        self.net.take_group_spike_counts_into(&mut counts);
+        let c = self
+            .groups
+            .motor
+            .map(|g| counts.get(g.index()).copied().unwrap_or(0));
+        self.counts = counts;
         self.last_counts = c;
         let d = c[1] as f64 / self.groups.motor_size[1] - c[0] as f64 / self.groups.motor_size[0];
         let s = self.cfg.decoding.smoothing;

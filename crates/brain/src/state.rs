@@ -183,6 +183,7 @@ impl Brain {
             baseline,
             last_counts,
             ticks,
+            counts: Vec::new(),
         })
     }
 }

@@ -407,9 +407,10 @@ impl Network {
     /// Sets the constant drive of every neuron of group `g`, held until
     /// changed.
     pub fn set_group_current(&mut self, g: GroupId, current: f64) -> Result<(), InputError> {
-        let info = self.group_ref(g)?.clone();
+        let info = self.group_ref(g)?;
+        let (p, range) = (info.population.index(), info.range());
         check_current(|| format!("current of group {}", info.name), current)?;
-        self.pops[info.population.index()].drive[info.range()].fill(current);
+        self.pops[p].drive[range].fill(current);
         Ok(())
     }
 
@@ -672,6 +673,18 @@ impl Network {
     /// Dopamine level now.
     pub fn dopamine(&self) -> f64 {
         self.da
+    }
+
+    /// [`Network::take_group_spike_counts`] without the names: each
+    /// group's count, in network group order, into `out` (its old content
+    /// replaced, its storage reused); returns the simulated ms covered.
+    pub fn take_group_spike_counts_into(&mut self, out: &mut Vec<u64>) -> u64 {
+        out.clear();
+        out.extend_from_slice(&self.counts);
+        let window = self.t - self.counts_since;
+        self.counts.fill(0);
+        self.counts_since = self.t;
+        window
     }
 
     /// Spikes per group since the previous take (or since start-up).

@@ -428,6 +428,24 @@ fn learning_rate_scales_the_first_update() {
 }
 
 #[test]
+fn spike_counts_without_names_equal_the_named_ones() {
+    let mut a = benchmark_network(100, 200, 2, Engine::Lazy).unwrap();
+    let mut b = a.clone();
+    let mut out = vec![7; 3];
+    for ms in [300, 1, 0, 250] {
+        a.run(ms);
+        b.run(ms);
+        let named = a.take_group_spike_counts();
+        let window = b.take_group_spike_counts_into(&mut out);
+        assert_eq!(window, named.window_ms);
+        assert_eq!(
+            out,
+            named.groups.iter().map(|g| g.spikes).collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
 fn spike_counts_raster_and_group_weights() {
     let mut net = benchmark_network(100, 200, 2, Engine::Lazy).unwrap();
     net.enable_raster(500);
