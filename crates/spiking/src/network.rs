@@ -757,17 +757,39 @@ impl Network {
                     if post_g.population.index() != pr.post {
                         continue;
                     }
-                    let mut sum = 0.0;
-                    let mut count = 0usize;
-                    for i in pre_g.range() {
-                        for j in post_g.range() {
-                            let k = i * n_post + j;
-                            if pr.exists.as_ref().is_none_or(|m| m[k]) {
-                                sum += w[k];
-                                count += 1;
+                    let (sum, count) = match &pr.exists {
+                        // Eight partial sums, so that the adds do not wait
+                        // on each other (and vectorise).
+                        None => {
+                            let mut acc = [0.0f64; 8];
+                            for i in pre_g.range() {
+                                let row = &w[i * n_post..][post_g.range()];
+                                let (lines, rest) = row.as_chunks::<8>();
+                                for line in lines {
+                                    for (a, &x) in acc.iter_mut().zip(line) {
+                                        *a += x;
+                                    }
+                                }
+                                for (a, &x) in acc.iter_mut().zip(rest) {
+                                    *a += x;
+                                }
                             }
+                            (acc.iter().sum::<f64>(), pre_g.len * post_g.len)
                         }
-                    }
+                        Some(m) => {
+                            let (mut sum, mut count) = (0.0, 0usize);
+                            for i in pre_g.range() {
+                                for j in post_g.range() {
+                                    let k = i * n_post + j;
+                                    if m[k] {
+                                        sum += w[k];
+                                        count += 1;
+                                    }
+                                }
+                            }
+                            (sum, count)
+                        }
+                    };
                     out.push(GroupWeight {
                         projection: ProjectionId(q as u16),
                         pre: GroupId(gi as u16),
