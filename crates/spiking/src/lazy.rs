@@ -956,9 +956,9 @@ impl LazyEngine {
         let n_post = self.n_post;
         let v = self.view_with(&dg0);
         let mut put = |i: usize, b: usize, w: &[f64; LANE], el: &[f64; LANE]| {
-            for l in 0..LANE.min(n_post - b * LANE) {
-                out[i * n_post + b * LANE + l] = if want_w { w[l] } else { el[l] };
-            }
+            let lanes = LANE.min(n_post - b * LANE);
+            let src = if want_w { w } else { el };
+            out[i * n_post + b * LANE..][..lanes].copy_from_slice(&src[..lanes]);
         };
         match (v.win.sign >= 0, v.rule.a_plus >= 0.0) {
             (true, true) => v.each_synced::<V, true, true>(&self.syn, &mut put),
