@@ -403,13 +403,12 @@ impl Brain {
             left -= chunk;
             self.babble_left_ms -= chunk;
         }
-        let mut counts = std::mem::take(&mut self.counts);
-        self.net.take_group_spike_counts_into(&mut counts);
+        self.net.take_group_spike_counts_into(&mut self.counts);
+        let counts = &self.counts;
         let c = self
             .groups
             .motor
             .map(|g| counts.get(g.index()).copied().unwrap_or(0));
-        self.counts = counts;
         self.last_counts = c;
         let d = c[1] as f64 / self.groups.motor_size[1] - c[0] as f64 / self.groups.motor_size[0];
         let s = self.cfg.decoding.smoothing;

@@ -198,13 +198,15 @@ struct Window {
 }
 
 impl Window {
-    /// Whether the fold's zero-increment shortcut is off (tests only).
+    /// Whether the folds take the zero-increment shortcut: only zero
+    /// increments so far (`G ≡ 0`), unless a test turned it off.
     #[inline(always)]
-    fn general_fold(&self) -> bool {
+    fn still(&self) -> bool {
         #[cfg(test)]
-        return self.general_fold;
-        #[cfg(not(test))]
-        false
+        if self.general_fold {
+            return false;
+        }
+        self.sign == 0
     }
 }
 
@@ -1061,20 +1063,12 @@ impl LazyEngine {
         }
         let lvs = self.rule.a_minus * self.win.pinv[k];
         let n = self.npad;
-        if self.win.sign == 0 && !self.win.general_fold() {
-            // The folds of a window of zero increments read no `dg0`.
-            for (lv, &x) in self.lv[..n].iter_mut().zip(&x_post[..n]) {
-                *lv = lvs * x;
-            }
-        } else {
-            for ((lv, dg0), (&x, &g0)) in self.lv[..n]
-                .iter_mut()
-                .zip(&mut self.dg0[..n])
-                .zip(x_post[..n].iter().zip(&self.rec_g[..n]))
-            {
-                *lv = lvs * x;
-                *dg0 = gk - g0;
-            }
+        for (lv, &x) in self.lv[..n].iter_mut().zip(&x_post[..n]) {
+            *lv = lvs * x;
+        }
+        // The folds of a window of zero increments read no `dg0`.
+        if !self.win.still() {
+            self.fill_dg0();
         }
         let syn = &mut syn[..self.npad];
         let mut lines = std::mem::take(&mut self.syn);
@@ -1147,7 +1141,7 @@ impl View<'_> {
             dgm: gn - self.row_g[i],
             w_min: self.rule.w_min,
             w_max: self.rule.w_max,
-            still: self.win.sign == 0 && !self.win.general_fold(),
+            still: self.win.still(),
         }
     }
 

@@ -689,23 +689,20 @@ impl Network {
 
     /// Spikes per group since the previous take (or since start-up).
     pub fn take_group_spike_counts(&mut self) -> GroupCounts {
+        let mut counts = Vec::with_capacity(self.groups.len());
+        let window_ms = self.take_group_spike_counts_into(&mut counts);
         let groups = self
             .groups
             .iter()
+            .zip(counts)
             .enumerate()
-            .map(|(g, info)| GroupCount {
+            .map(|(g, (info, spikes))| GroupCount {
                 group: GroupId(g as u16),
                 name: info.name.clone(),
-                spikes: self.counts[g],
+                spikes,
             })
             .collect();
-        let out = GroupCounts {
-            window_ms: self.t - self.counts_since,
-            groups,
-        };
-        self.counts.fill(0);
-        self.counts_since = self.t;
-        out
+        GroupCounts { window_ms, groups }
     }
 
     /// Current weights of a projection, row-major pre × post (0 where no
