@@ -656,6 +656,22 @@ impl Session {
         Ok(())
     }
 
+    /// Sets the episode length (s) before an episode ends as timed out, for
+    /// the episode in progress and later ones ([`World::set_timeout`]): the
+    /// experiment's testing phase may give episodes another length than
+    /// training. A value the world config would refuse is refused, naming
+    /// `episode.timeout`; the session is then unchanged.
+    pub fn set_episode_timeout(&mut self, timeout: f64) -> Result<(), SessionError> {
+        self.world.set_timeout(timeout).map_err(WorldError::from)?;
+        self.world_cfg.episode.timeout = timeout;
+        Ok(())
+    }
+
+    /// The episode length (s) in force.
+    pub fn episode_timeout(&self) -> f64 {
+        self.world_cfg.episode.timeout
+    }
+
     /// Starts a new episode sequence from `source`, at once (an episode in
     /// progress is abandoned without an `Ended` event). Simulated time runs
     /// on. Returns the first episode's `Started` event.

@@ -10,7 +10,7 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::config::WorldConfig;
-use crate::error::{CommandError, WorldError};
+use crate::error::{CommandError, ConfigError, WorldError};
 use crate::geometry::{Body, Bounds, Pose2, Rgba, wrap_angle};
 use crate::kinematics::{DiffDrive, WheelSpeeds, arc_step};
 use crate::scenario::Scenario;
@@ -625,6 +625,20 @@ impl World {
     /// The configuration.
     pub fn config(&self) -> &WorldConfig {
         &self.cfg
+    }
+
+    /// Sets `episode.timeout` (s) for the episode in progress and later
+    /// ones, as if the world had been configured with it (the experiment's
+    /// testing phase may run longer episodes than training). A value the
+    /// config would refuse is refused the same way, naming
+    /// `episode.timeout`; the world is then unchanged.
+    pub fn set_timeout(&mut self, timeout: f64) -> Result<(), ConfigError> {
+        let mut cfg = self.cfg.clone();
+        cfg.episode.timeout = timeout;
+        cfg.validate()?;
+        self.timeout_steps = cfg.timeout_steps();
+        self.cfg = cfg;
+        Ok(())
     }
 }
 

@@ -194,6 +194,29 @@ fn standing_still_times_out_exactly() {
 }
 
 #[test]
+fn a_new_timeout_holds_for_this_episode_and_later_ones() {
+    let cfg = shipped_config();
+    let s = scene(&cfg, vec![], [1.5, 1.5], Pose2::new(0.0, 0.0, 0.0));
+    let mut w = World::new(&cfg, s.clone(), 0).unwrap();
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-6] {
+        let e = w.set_timeout(bad).unwrap_err().to_string();
+        assert!(e.contains("episode.timeout"), "{bad}: {e}");
+    }
+    assert_eq!(
+        w.config().episode.timeout,
+        cfg.episode.timeout,
+        "unchanged on error"
+    );
+    w.set_timeout(1.5).unwrap();
+    assert_eq!(w.advance(1499), None);
+    assert_eq!(w.step(), Some(Outcome::TimedOut));
+    w.reset(s, 1).unwrap();
+    assert_eq!(w.advance(u32::MAX), Some(Outcome::TimedOut));
+    assert_eq!(w.steps(), 1500);
+    assert_eq!(w.config().episode.timeout, 1.5);
+}
+
+#[test]
 fn circling_times_out() {
     let mut cfg = shipped_config();
     cfg.episode.timeout = 5.0;
