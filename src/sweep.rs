@@ -132,10 +132,14 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     writeln!(
         out,
-        "mean ± 95 % CI over {} training seeds, {} obstacles, test on the same {} scenarios:",
+        "mean ± 95 % CI over {} training seeds, {} obstacles, test on the same {} scenarios (testing episodes of at most {} s):",
         results.len(),
         base.launcher.obstacles,
-        base.launcher.protocol.test.episodes
+        base.launcher.protocol.test.episodes,
+        base.launcher
+            .protocol
+            .test
+            .timeout_in(base.sim.world.episode.timeout)
     )?;
     let n = results.first().map_or(0, Vec::len);
     for i in 0..n {

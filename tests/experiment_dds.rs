@@ -1,16 +1,21 @@
 //! The experiment over DDS (both nodes in one process, lockstep) gives the
 //! same episodes as the same experiment in-process, seed for seed. The DDS
 //! side runs as `snn-nav run` runs it (`dds::run_dds_blocking`: one
-//! thread, pinned to one CPU).
+//! thread, pinned to one CPU). Its testing episodes are given a length of
+//! their own (`protocol.test.timeout`), which both paths must honour.
 
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::{Configs, dds};
+
+/// Seconds a testing episode lasts here (training keeps the world's 60 s).
+const TEST_TIMEOUT: f64 = 8.0;
 
 #[test]
 fn dds_lockstep_and_in_process_give_the_same_episodes() {
     let overrides = [
         "launcher:protocol.train.sim_seconds:=40.0".to_owned(),
         "launcher:protocol.test.episodes:=3".into(),
+        format!("launcher:protocol.test.timeout:={TEST_TIMEOUT}"),
         "launcher:protocol.record.raster_seconds:=0.5".into(),
         "launcher:seed:=5".into(),
     ];
@@ -42,6 +47,40 @@ fn dds_lockstep_and_in_process_give_the_same_episodes() {
             );
         }
     }
+    // Testing episodes end by TEST_TIMEOUT (a barely trained robot times
+    // out at it), training ones may run longer: each phase has its length.
+    let timed_out =
+        |e: &&snn_nav_experiment::EpisodeRecord| e.outcome.map(|o| o.as_str()) == Some("timed_out");
+    assert!(
+        local
+            .test
+            .episodes
+            .iter()
+            .all(|e| e.duration <= TEST_TIMEOUT + 1e-9)
+    );
+    assert!(
+        local
+            .test
+            .episodes
+            .iter()
+            .filter(timed_out)
+            .any(|e| (e.duration - TEST_TIMEOUT).abs() < 1e-6),
+        "{:?}",
+        local
+            .test
+            .episodes
+            .iter()
+            .map(|e| (e.outcome, e.duration))
+            .collect::<Vec<_>>()
+    );
+    assert!(
+        local
+            .train
+            .episodes
+            .iter()
+            .any(|e| e.duration > TEST_TIMEOUT),
+        "no training episode longer than the testing timeout"
+    );
     // The rasters recorded inside the brain node are the in-process ones.
     assert_eq!(dds.train.raster, local.train.raster);
     assert_eq!(dds.test.raster, local.test.raster);

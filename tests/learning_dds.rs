@@ -34,6 +34,7 @@ async fn short_training_moves_the_weights_as_in_figure_9() {
             episodes: None,
         },
         Some(300.0),
+        None,
         true,
     )
     .await
@@ -98,6 +99,7 @@ async fn a_pretrained_network_reaches_the_target_over_dds() {
             seed: c.launcher.protocol.test.scenario_seed,
             episodes: Some(episodes),
         },
+        None,
         None,
         true,
     )

@@ -384,6 +384,7 @@ pub fn run_experiment_checkpointed(
             (session, train)
         }
     };
+    session.set_episode_timeout(p.test.timeout_in(setup.world.episode.timeout))?;
     let test = run_phase(
         &mut session,
         controller,

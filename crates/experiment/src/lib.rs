@@ -91,6 +91,23 @@ pub struct TestProtocol {
     /// Seed of the testing scenarios (unlike training's, so they are never
     /// seen in training).
     pub scenario_seed: u64,
+    /// Seconds a testing episode lasts before it ends as timed out; 0: the
+    /// world's `episode.timeout`, as in training. The paper's episodes end
+    /// only by reaching or colliding; a long timeout (300 s) comes close to
+    /// that while still ending an episode whose robot is trapped.
+    pub timeout: f64,
+}
+
+impl TestProtocol {
+    /// The testing episode length (s) in a world whose own timeout is
+    /// `world_timeout`.
+    pub fn timeout_in(&self, world_timeout: f64) -> f64 {
+        if self.timeout > 0.0 {
+            self.timeout
+        } else {
+            world_timeout
+        }
+    }
 }
 
 /// What is recorded for figures.
@@ -126,6 +143,15 @@ impl Protocol {
             return Err(bad(
                 "train.sim_seconds",
                 format!("must be finite and >= 0, got {}", self.train.sim_seconds),
+            ));
+        }
+        if !(self.test.timeout.is_finite() && self.test.timeout >= 0.0) {
+            return Err(bad(
+                "test.timeout",
+                format!(
+                    "must be finite and >= 0 (0: the world's episode.timeout), got {}",
+                    self.test.timeout
+                ),
             ));
         }
         if self.train.scenario_seed == self.test.scenario_seed {

@@ -71,6 +71,7 @@ fn main() {
                 episodes: None,
             },
             Some(HOUR_S),
+            None,
             true,
         )
         .await

@@ -263,12 +263,14 @@ impl Running {
     }
 
     /// Runs one phase to its end: `budget_s` of training, or `episodes`
-    /// testing episodes.
+    /// testing episodes, each lasting at most `timeout_s` (`None`: the
+    /// simulator's `world.episode.timeout`).
     pub async fn phase(
         &mut self,
         phase: Phase,
         source: ScenarioSource,
         budget_s: Option<f64>,
+        timeout_s: Option<f64>,
         quiet: bool,
     ) -> anyhow::Result<()> {
         if !self.brain.set_phase(phase).await {
@@ -292,6 +294,7 @@ impl Running {
             source,
             phase: label.clone(),
             budget_s,
+            timeout_s,
         }) {
             bail!("the simulator node stopped");
         }
@@ -483,6 +486,7 @@ pub async fn run_dds(
             episodes: None,
         },
         Some(p.train.sim_seconds),
+        None,
         quiet,
     )
     .await?;
@@ -494,6 +498,7 @@ pub async fn run_dds(
             episodes: Some(p.test.episodes),
         },
         None,
+        Some(p.test.timeout_in(c.sim.world.episode.timeout)),
         quiet,
     )
     .await?;

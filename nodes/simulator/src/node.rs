@@ -73,6 +73,9 @@ pub enum Control {
         /// Simulated seconds after which the sequence ends (the episode in
         /// progress is truncated).
         budget_s: Option<f64>,
+        /// Seconds an episode of this sequence lasts before it times out;
+        /// `None`: the node's configured `world.episode.timeout`.
+        timeout_s: Option<f64>,
     },
     /// Stop the node's loop.
     Shutdown,
@@ -318,7 +321,10 @@ impl SimulatorNode {
                 source,
                 phase,
                 budget_s,
+                timeout_s,
             }) => {
+                let timeout = timeout_s.unwrap_or(self.params.world.episode.timeout);
+                self.session.set_episode_timeout(timeout)?;
                 let started = self.session.begin_with_budget(source, budget_s)?;
                 self.phase = phase.clone();
                 self.active = true;

@@ -48,6 +48,7 @@ pub fn setup() -> (Setup, BrainConfig) {
             test: TestProtocol {
                 episodes: 2,
                 scenario_seed: 2002,
+                timeout: 0.0,
             },
             record: RecordProtocol {
                 trajectory_every: 10,
