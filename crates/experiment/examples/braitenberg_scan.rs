@@ -1,6 +1,7 @@
 //! Scans the hand-wired vehicle's gains on the test scenarios (tuning aid):
 //! `cargo run --release -p snn-nav-experiment --example braitenberg_scan`,
-//! with TG, OG, NOISE as comma-separated lists.
+//! with TG, OG, NOISE as comma-separated lists and SEED the test scenarios'
+//! seed (default 2002).
 use snn_nav_brain::config::{DecodingConfig, EncodingConfig};
 use snn_nav_experiment::baselines::{Braitenberg, BraitenbergConfig};
 use snn_nav_experiment::{
@@ -34,7 +35,8 @@ fn main() {
             },
             test: TestProtocol {
                 episodes: 200,
-                scenario_seed: 2002,
+                scenario_seed: std::env::var("SEED").map_or(2002, |s| s.parse().unwrap()),
+                timeout: 0.0,
             },
             record: RecordProtocol {
                 trajectory_every: 0,
