@@ -181,15 +181,15 @@ fn main() -> anyhow::Result<()> {
             Oracle::Clear(m) => input.range[0].min(input.range[1]) > m,
         };
         if use_oracle {
-            for k in 0..2 {
-                if let (Some(sal), false) = (in_view[k], is_target(&input.colour[k])) {
-                    let t = &target_colour.colour;
-                    input.colour[k] = ColourSample {
-                        r: t[0] as f32,
-                        g: t[1] as f32,
-                        b: t[2] as f32,
+            for (reading, sal) in input.colour.iter_mut().zip(in_view) {
+                if let (Some(intensity), false) = (sal, is_target(reading)) {
+                    let [r, g, b] = target_colour.colour;
+                    *reading = ColourSample {
+                        r,
+                        g,
+                        b,
                         a: 1.0,
-                        intensity: sal,
+                        intensity,
                     };
                 }
             }
