@@ -175,6 +175,7 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         serde_json::to_writer(&mut *out, &result)?;
         writeln!(out)?;
     } else {
+        report::episode_limits(out, &c)?;
         report::print_result(out, &result)?;
         let sim = result.train.sim_seconds + result.test.sim_seconds;
         writeln!(

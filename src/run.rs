@@ -69,6 +69,7 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
     let result = dds::run_dds_blocking(&c, &place, args.quiet)?;
     let wall = t0.elapsed().as_secs_f64();
     let sim = result.train.sim_seconds + result.test.sim_seconds;
+    report::episode_limits(out, &c)?;
     report::print_result(out, &result)?;
     writeln!(
         out,

@@ -28,6 +28,18 @@ pub fn header(out: &mut dyn Write) -> std::io::Result<()> {
     )
 }
 
+/// Says how long episodes may last in each phase (the `timeout%` column's
+/// limit): `world.episode.timeout` in training, `protocol.test.timeout`
+/// (or the world's) in testing.
+pub fn episode_limits(out: &mut dyn Write, c: &crate::Configs) -> std::io::Result<()> {
+    let world = c.sim.world.episode.timeout;
+    writeln!(
+        out,
+        "episodes end on reaching, collision or timeout: {world} s in training, {} s in testing",
+        c.launcher.protocol.test.timeout_in(world)
+    )
+}
+
 /// Prints one experiment's table (training row only if it trained).
 pub fn print_result(out: &mut dyn Write, r: &ExperimentResult) -> std::io::Result<()> {
     header(out)?;
