@@ -667,11 +667,6 @@ impl Session {
         Ok(())
     }
 
-    /// The episode length (s) in force.
-    pub fn episode_timeout(&self) -> f64 {
-        self.world_cfg.episode.timeout
-    }
-
     /// Starts a new episode sequence from `source`, at once (an episode in
     /// progress is abandoned without an `Ended` event). Simulated time runs
     /// on. Returns the first episode's `Started` event.
