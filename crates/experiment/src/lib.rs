@@ -139,21 +139,23 @@ impl Protocol {
     /// Checks the values.
     pub fn validate(&self) -> Result<(), ExperimentError> {
         let bad = |field, message: String| ExperimentError::Protocol { field, message };
-        if !(self.train.sim_seconds.is_finite() && self.train.sim_seconds >= 0.0) {
-            return Err(bad(
-                "train.sim_seconds",
-                format!("must be finite and >= 0, got {}", self.train.sim_seconds),
-            ));
-        }
-        if !(self.test.timeout.is_finite() && self.test.timeout >= 0.0) {
-            return Err(bad(
-                "test.timeout",
-                format!(
-                    "must be finite and >= 0 (0: the world's episode.timeout), got {}",
-                    self.test.timeout
-                ),
-            ));
-        }
+        // `note` says what 0 means, where it means something.
+        let non_negative = |field, v: f64, note: &str| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(bad(
+                    field,
+                    format!("must be finite and >= 0{note}, got {v}"),
+                ))
+            }
+        };
+        non_negative("train.sim_seconds", self.train.sim_seconds, "")?;
+        non_negative(
+            "test.timeout",
+            self.test.timeout,
+            " (0: the world's episode.timeout)",
+        )?;
         if self.train.scenario_seed == self.test.scenario_seed {
             return Err(bad(
                 "test.scenario_seed",
@@ -166,16 +168,7 @@ impl Protocol {
                 format!("must be finite and > 0, got {}", self.record.weights_every),
             ));
         }
-        if !(self.record.raster_seconds.is_finite() && self.record.raster_seconds >= 0.0) {
-            return Err(bad(
-                "record.raster_seconds",
-                format!(
-                    "must be finite and >= 0, got {}",
-                    self.record.raster_seconds
-                ),
-            ));
-        }
-        Ok(())
+        non_negative("record.raster_seconds", self.record.raster_seconds, "")
     }
 }
 
