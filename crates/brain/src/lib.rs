@@ -46,7 +46,7 @@ use serde::{Deserialize, Serialize};
 use snn_nav_spiking::{GroupId, Learning, Network, Noise, PopulationId};
 
 pub use config::{BrainConfig, BrainConfigError};
-use config::{DecodingConfig, EncodingConfig};
+use config::{DecodingConfig, EncodingConfig, TargetEncoding};
 pub use hold::{Filled, HoldState, SensorHold};
 
 /// One colour sensor's reading, as `snn_nav_msgs/ColourReading` carries it.
@@ -153,16 +153,21 @@ struct Groups {
     motor_size: [f64; 2],
 }
 
-/// Current into the target group of one side.
-pub fn encode_target(c: &ColourSample, e: &EncodingConfig) -> f64 {
-    let t = &e.target;
+/// Whether a colour reading reports the target: something seen, with a
+/// positive intensity, in the target's colour within the tolerance.
+pub fn is_target(c: &ColourSample, t: &TargetEncoding) -> bool {
     let tol = t.colour_tolerance;
-    let is_target = c.a > 0.0
+    c.a > 0.0
         && c.intensity > 0.0
         && (c.r - t.colour[0]).abs() <= tol
         && (c.g - t.colour[1]).abs() <= tol
-        && (c.b - t.colour[2]).abs() <= tol;
-    if is_target {
+        && (c.b - t.colour[2]).abs() <= tol
+}
+
+/// Current into the target group of one side.
+pub fn encode_target(c: &ColourSample, e: &EncodingConfig) -> f64 {
+    let t = &e.target;
+    if is_target(c, t) {
         t.current_seen + t.current_per_intensity * f64::from(c.intensity.clamp(0.0, 1.0))
     } else {
         0.0

@@ -103,18 +103,12 @@ fn main() -> anyhow::Result<()> {
     let c = Configs::load(&[], &overrides)?;
     let setup = c.setup();
     let p = &setup.protocol;
-    let target_colour = c.brain.brain_config().encoding.target.clone();
-    let is_target = |s: &ColourSample| {
-        let t = &target_colour;
-        s.a > 0.0
-            && s.intensity > 0.0
-            && (s.r - t.colour[0]).abs() <= t.colour_tolerance
-            && (s.g - t.colour[1]).abs() <= t.colour_tolerance
-            && (s.b - t.colour[2]).abs() <= t.colour_tolerance
-    };
+    let brain_cfg = c.brain.brain_config();
+    let target_colour = brain_cfg.encoding.target.clone();
+    let is_target = |s: &ColourSample| snn_nav_brain::is_target(s, &target_colour);
 
     // Training, exactly as the experiment runs it.
-    let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0)?;
+    let mut brain = BrainController::new(brain_cfg, c.launcher.seed, 0.0)?;
     let train_source = || ScenarioSource::Generated {
         seed: p.train.scenario_seed,
         episodes: None,
