@@ -6,19 +6,20 @@
 //! often the robot stood still; then a summary (outcomes, reached within 30 /
 //! 60 / 120 s, mean speed).
 //!
-//! Two what-if switches, for analysis only (they use ground truth the brain
+//! A what-if switch, for analysis only (it uses ground truth the brain
 //! never has):
 //! - `--oracle all`: the colour sensors report the target whenever it is in
 //!   their view, unmasked and unoccluded (salience as the simulator defines
 //!   it); `--oracle memory:S`: the same, but only within S s after the target
 //!   was last really reported; `--oracle clear:M`: the same, but only while
 //!   both ultrasonic ranges exceed M metres.
-//! - `--test-timeout S`: testing episodes last S s (training keeps the
-//!   configured timeout).
+//!
+//! Testing episodes last `launcher:protocol.test.timeout` (as in the
+//! experiment; training keeps the world's `episode.timeout`).
 //!
 //! ```sh
 //! cargo run --release -p snn-nav-launcher --example failure_analysis -- \
-//!     [--oracle all|memory:S|clear:M] [--test-timeout S] [--trace] [NODE:NAME:=VALUE ...]
+//!     [--oracle all|memory:S|clear:M] [--trace] [NODE:NAME:=VALUE ...]
 //! ```
 //! `--trace` prints the robot's state every 0.5 s of each failed episode.
 use anyhow::{Context, bail};
@@ -81,20 +82,12 @@ struct EpisodeTally {
 
 fn main() -> anyhow::Result<()> {
     let mut oracle = Oracle::Off;
-    let mut test_timeout = None;
     let mut trace = false;
     let mut overrides = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--oracle" => oracle = parse_oracle(&args.next().context("--oracle needs a value")?)?,
-            "--test-timeout" => {
-                let v = args.next().context("--test-timeout needs a value")?;
-                test_timeout = Some(
-                    v.parse::<f64>()
-                        .with_context(|| format!("--test-timeout {v}"))?,
-                );
-            }
             "--trace" => trace = true,
             _ if a.starts_with("--") => bail!("unknown option {a}"),
             _ => overrides.push(a),
@@ -138,18 +131,9 @@ fn main() -> anyhow::Result<()> {
         println!("  {pre}->{post} {w:.3}");
     }
 
-    // Testing, frame by frame.
-    let mut world = setup.world.clone();
-    if let Some(t) = test_timeout {
-        world.episode.timeout = t;
-        session = Session::new(
-            world.clone(),
-            setup.reward.clone(),
-            &setup.session,
-            train_source(),
-        )?
-        .0;
-    }
+    // Testing, frame by frame, with the protocol's testing episode length.
+    let world = &setup.world;
+    session.set_episode_timeout(p.test.timeout_in(world.episode.timeout))?;
     brain.set_phase(Phase::Test)?;
     session.begin(ScenarioSource::Generated {
         seed: p.test.scenario_seed,
@@ -167,7 +151,7 @@ fn main() -> anyhow::Result<()> {
         if seen {
             last_reported = now;
         }
-        let in_view = [0, 1].map(|k| unmasked_target(&world, &f, k));
+        let in_view = [0, 1].map(|k| unmasked_target(world, &f, k));
         let use_oracle = match oracle {
             Oracle::Off => false,
             Oracle::All => true,
