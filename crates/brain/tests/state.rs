@@ -4,18 +4,12 @@ use snn_nav_brain::{Brain, BrainConfig, BrainError, ColourSample, Phase, SensorI
 use snn_nav_params::{ParamFile, shipped};
 
 fn config() -> BrainConfig {
-    let p = ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
+    ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
         .unwrap()
         .node_params("/", "brain")
-        .unwrap();
-    BrainConfig {
-        network: p.deserialize_at(&["network"]).unwrap(),
-        groups: p.deserialize_at(&["groups"]).unwrap(),
-        encoding: p.deserialize_at(&["encoding"]).unwrap(),
-        decoding: p.deserialize_at(&["decoding"]).unwrap(),
-        exploration: p.deserialize_at(&["exploration"]).unwrap(),
-        learning: p.deserialize_at(&["learning"]).unwrap(),
-    }
+        .unwrap()
+        .deserialize_keys(&BrainConfig::PARAMETER_KEYS)
+        .unwrap()
 }
 
 /// Period `i`'s readings and reward: the target sweeps from side to side,

@@ -309,6 +309,25 @@ impl Params {
         self.deserialize_at::<T>(&[])
     }
 
+    /// Deserialises the table of the top-level parameters `keys` alone into
+    /// `T`: a library's part of a node's parameters, the node's own
+    /// settings left out. A key the tree lacks is left out too, so that
+    /// `T` names it as missing.
+    pub fn deserialize_keys<T: DeserializeOwned>(&self, keys: &[&str]) -> Result<T, ParamError> {
+        let tree = keys
+            .iter()
+            .filter_map(|k| {
+                let k = Value::String((*k).to_owned());
+                self.tree.get(&k).map(|v| (k, v.clone()))
+            })
+            .collect();
+        Params {
+            source_name: self.source_name.clone(),
+            tree,
+        }
+        .deserialize()
+    }
+
     /// Deserialises the sub-table at `path` (e.g. `["world"]`) into `T`.
     pub fn deserialize_at<T: DeserializeOwned>(&self, path: &[&str]) -> Result<T, ParamError> {
         let mut value = Value::Mapping(self.tree.clone());
@@ -464,6 +483,30 @@ simulator:
             .deserialize()
             .unwrap();
         assert_eq!(sim2.time_mode, "lockstep");
+    }
+
+    #[test]
+    fn deserialize_keys_takes_only_the_named_parameters() {
+        let f = ParamFile::parse(FILE, "test.yaml").unwrap();
+        let p = f.node_params("/", "simulator").unwrap();
+        #[derive(Debug, Deserialize, PartialEq)]
+        #[serde(deny_unknown_fields)]
+        struct RobotOnly {
+            robot: Robot,
+        }
+        // `time_mode` is in the tree but not asked for, so
+        // deny_unknown_fields does not see it.
+        let r: RobotOnly = p.deserialize_keys(&["robot"]).unwrap();
+        assert_eq!(r.robot.axle_length, 0.16);
+        // Asked for, it is an unknown field again.
+        let e = p
+            .deserialize_keys::<RobotOnly>(&["robot", "time_mode"])
+            .map(|_| ())
+            .unwrap_err();
+        assert!(e.to_string().contains("time_mode"), "{e}");
+        // Not asked for, a field `T` needs is missing, by name.
+        let e = p.deserialize_keys::<Sim>(&["robot"]).unwrap_err();
+        assert!(e.to_string().contains("missing field `time_mode`"), "{e}");
     }
 
     #[test]

@@ -172,3 +172,24 @@ impl BrainParams {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The node's parameters and `BrainConfig::PARAMETER_KEYS` name the same
+    /// part of config/brain.yaml, so the tests and tools that build a
+    /// `BrainConfig` from the file alone get what the node runs.
+    #[test]
+    fn brain_config_is_the_parameter_keys_part_of_the_file() {
+        let node = BrainParams::load("/", "brain", &[], &[]).unwrap();
+        let alone: BrainConfig =
+            ParamFile::parse(snn_nav_params::shipped::BRAIN, "config/brain.yaml")
+                .unwrap()
+                .node_params("/", "brain")
+                .unwrap()
+                .deserialize_keys(&BrainConfig::PARAMETER_KEYS)
+                .unwrap();
+        assert_eq!(node.brain_config(), alone);
+    }
+}

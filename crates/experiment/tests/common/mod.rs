@@ -14,18 +14,12 @@ pub fn setup() -> (Setup, BrainConfig) {
         .unwrap()
         .node_params("/", "simulator")
         .unwrap();
-    let b = ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
+    let brain: BrainConfig = ParamFile::parse(shipped::BRAIN, "config/brain.yaml")
         .unwrap()
         .node_params("/", "brain")
+        .unwrap()
+        .deserialize_keys(&BrainConfig::PARAMETER_KEYS)
         .unwrap();
-    let brain = BrainConfig {
-        network: b.deserialize_at(&["network"]).unwrap(),
-        groups: b.deserialize_at(&["groups"]).unwrap(),
-        encoding: b.deserialize_at(&["encoding"]).unwrap(),
-        decoding: b.deserialize_at(&["decoding"]).unwrap(),
-        exploration: b.deserialize_at(&["exploration"]).unwrap(),
-        learning: b.deserialize_at(&["learning"]).unwrap(),
-    };
     let setup = Setup {
         world: sim.deserialize_at(&["world"]).unwrap(),
         reward: sim.deserialize_at(&["reward"]).unwrap(),
