@@ -249,7 +249,6 @@ pub type Lost = [bool; 4];
 
 /// The episode sequence over one world.
 pub struct Session {
-    world_cfg: WorldConfig,
     source: ScenarioSource,
     noise_seed: u64,
     steps_per_period: u32,
@@ -399,7 +398,6 @@ impl Session {
         )?;
         let mut s = Self {
             dt_ns: (dt * 1e9).round() as u64,
-            world_cfg,
             source,
             noise_seed: cfg.noise_seed,
             steps_per_period: steps as u32,
@@ -640,9 +638,11 @@ impl Session {
             report.events.push(Event::Finished);
             return Ok(());
         }
-        let (scenario, seed) = Self::scenario_for(&self.world_cfg, &self.source, next)?;
+        // Each episode's world is built from the current one's config
+        // (`set_episode_timeout` included).
+        let (scenario, seed) = Self::scenario_for(self.world.config(), &self.source, next)?;
         self.world = World::new(
-            &self.world_cfg,
+            self.world.config(),
             scenario,
             noise_seed(self.noise_seed, seed, next),
         )?;
@@ -663,7 +663,6 @@ impl Session {
     /// `episode.timeout`; the session is then unchanged.
     pub fn set_episode_timeout(&mut self, timeout: f64) -> Result<(), SessionError> {
         self.world.set_timeout(timeout).map_err(WorldError::from)?;
-        self.world_cfg.episode.timeout = timeout;
         Ok(())
     }
 
@@ -687,7 +686,7 @@ impl Session {
         {
             return Err(SessionError::EmptyScenarioSet);
         }
-        let (scenario, seed) = Self::scenario_for(&self.world_cfg, &source, 0)?;
+        let (scenario, seed) = Self::scenario_for(self.world.config(), &source, 0)?;
         self.world
             .reset(scenario, noise_seed(self.noise_seed, seed, 0))?;
         self.source = source;
