@@ -49,8 +49,9 @@ fn dds_lockstep_and_in_process_give_the_same_episodes() {
     }
     // Testing episodes end by TEST_TIMEOUT (a barely trained robot times
     // out at it), training ones may run longer: each phase has its length.
-    let timed_out =
-        |e: &&snn_nav_experiment::EpisodeRecord| e.outcome.map(|o| o.as_str()) == Some("timed_out");
+    let timed_out = |e: &&snn_nav_experiment::EpisodeRecord| {
+        e.outcome == Some(snn_nav_world::Outcome::TimedOut)
+    };
     assert!(
         local
             .test

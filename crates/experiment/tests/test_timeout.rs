@@ -5,6 +5,7 @@ mod common;
 
 use common::{brain, setup};
 use snn_nav_experiment::{ExperimentError, run_experiment};
+use snn_nav_world::Outcome;
 
 #[test]
 fn testing_episodes_get_their_own_length() {
@@ -25,7 +26,7 @@ fn testing_episodes_get_their_own_length() {
     // 0.22 m/s: every testing episode times out at exactly 4 s (or collides).
     assert!(
         test.iter()
-            .any(|&(o, d)| o.map(|o| o.as_str()) == Some("timed_out") && (d - 4.0).abs() < 1e-6),
+            .any(|&(o, d)| o == Some(Outcome::TimedOut) && (d - 4.0).abs() < 1e-6),
         "{test:?}"
     );
     let world_timeout = setup.world.episode.timeout;
