@@ -1,14 +1,11 @@
 //! `snn-nav`: the project's command line.
 
-mod experiment;
-mod figures;
-mod probe;
 mod run;
-mod sweep;
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use snn_nav_commands::{experiment, figures, probe, sweep};
 
 /// A mobile robot that learns target attraction and obstacle avoidance with
 /// a spiking network, as ROS 2 nodes over DDS.

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::Context as _;
 use clap::Args;
-use snn_nav_experiment::baselines::run_baselines;
-use snn_nav_launcher::{Configs, dds, report};
+use snn_nav_commands::report;
+use snn_nav_config::Configs;
+use snn_nav_launcher::dds;
 use snn_nav_ros::DdsScope;
 
 /// Options of `snn-nav run`.
@@ -76,48 +76,15 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         "{sim:.0} simulated s over DDS in {wall:.1} wall s ({:.0}x real time)",
         sim / wall
     )?;
-    let mut all = vec![result];
-    if !args.no_baselines {
-        writeln!(out, "baselines, in-process on the same scenarios:")?;
-        let b = run_baselines(
-            &c.setup(),
-            &c.brain.brain_config(),
-            &c.launcher.baselines,
-            c.launcher.seed,
-        )?;
-        for r in &b {
-            if !r.train.episodes.is_empty() {
-                report::row(out, "train", &r.controller, &r.train.rates())?;
-            }
-            report::row(out, "test", &r.controller, &r.test.rates())?;
-        }
-        all.extend(b);
-    }
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
-    let json = serde_json::json!({
-        "seed": c.launcher.seed,
-        "obstacles": c.launcher.obstacles,
-        "protocol": c.launcher.protocol,
-        "wall_seconds": wall,
-        "results": &all,
-    });
-    report::write_results(&args.out, &json, &all)?;
-    writeln!(out, "results: {}", args.out.join("results.json").display())?;
-    if !args.no_figures {
-        let dir = args.out.join("figures");
-        let outcomes = snn_nav_figures::write_figures(&all[0], &c.sim.world, &dir)?;
-        let written = snn_nav_figures::written_paths(&outcomes).len() / 2;
-        writeln!(
-            out,
-            "figures: {} ({written} figures, PNG and SVG)",
-            dir.display()
-        )?;
-        for o in &outcomes {
-            if let snn_nav_figures::FigureOutcome::Skipped { name, reason } = o {
-                writeln!(out, "  skipped {name}: {reason}")?;
-            }
-        }
-    }
-    Ok(())
+    report::finish(
+        out,
+        &c,
+        result,
+        wall,
+        &report::Outputs {
+            dir: args.out.clone(),
+            baselines: !args.no_baselines,
+            figures: !args.no_figures,
+        },
+    )
 }

@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 use common::{client_node, context};
 use futures::StreamExt;
 use ros2_client::Publisher;
-use snn_nav_brain_node::{BrainNode, BrainParams};
+use snn_nav_brain_node::BrainNode;
+use snn_nav_config::BrainParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::builtin_interfaces::Time;
 use snn_nav_msgs::geometry_msgs::Twist;
@@ -20,7 +21,7 @@ use snn_nav_ros::qos;
 
 fn params(overrides: &[&str]) -> BrainParams {
     let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    BrainParams::load("/", "brain", &[], &o).expect("brain parameters")
+    snn_nav_config::load::<BrainParams>("/", "brain", &[], &o).expect("brain parameters")
 }
 
 fn header(ns: u64, frame: &str) -> Header {

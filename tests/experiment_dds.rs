@@ -4,8 +4,9 @@
 //! thread, pinned to one CPU). Its testing episodes are given a length of
 //! their own (`protocol.test.timeout`), which both paths must honour.
 
+use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
-use snn_nav_launcher::{Configs, dds};
+use snn_nav_launcher::dds;
 
 /// Seconds a testing episode lasts here (training keeps the world's 60 s).
 const TEST_TIMEOUT: f64 = 8.0;
@@ -23,7 +24,7 @@ fn dds_lockstep_and_in_process_give_the_same_episodes() {
     assert!(c.launcher.dds.single_core, "the shipped setting");
     let dds = dds::run_dds_blocking(&c, &dds::Placement::loopback(31), true).unwrap();
     let mut brain = BrainController::new(
-        c.brain.brain_config(),
+        c.brain.brain.clone(),
         c.launcher.seed,
         c.launcher.protocol.record.raster_seconds,
     )

@@ -16,7 +16,9 @@ use rand::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rustdds::no_key::DataWriter;
 use rustdds::{DomainParticipant, QosPolicies, RepresentationIdentifier, TopicKind};
-use snn_nav_brain_node::{BrainNode, BrainParams};
+use snn_nav_brain_node::BrainNode;
+use snn_nav_config::BrainParams;
+use snn_nav_config::SimulatorParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::builtin_interfaces::Time;
 use snn_nav_msgs::geometry_msgs::{Twist, Vector3};
@@ -25,7 +27,7 @@ use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_msgs::sensor_msgs::Range;
 use snn_nav_msgs::std_msgs::{ColorRGBA, Float32, Header};
 use snn_nav_ros::qos;
-use snn_nav_simulator_node::{Control, SimulatorNode, SimulatorParams};
+use snn_nav_simulator_node::{Control, SimulatorNode};
 
 /// Writes payload bodies as they are (the encapsulation header is rustdds').
 struct RawBytes;
@@ -103,7 +105,7 @@ async fn simulator_survives_garbage_commands() {
     const DOMAIN: u16 = 61;
     let dir = tempfile::tempdir().unwrap();
     let file = write_scenarios(dir.path(), vec![corridor_scenario()]);
-    let p = SimulatorParams::load(
+    let p = snn_nav_config::load::<SimulatorParams>(
         "/",
         "simulator",
         &[],
@@ -177,7 +179,8 @@ fn header(ns: u64, frame: &str) -> Header {
 async fn brain_survives_garbage_and_a_reward_flood() {
     const DOMAIN: u16 = 62;
     let ctx = context(DOMAIN);
-    let p = BrainParams::load("/", "brain", &[], &["time_mode:=realtime".into()]).unwrap();
+    let p = snn_nav_config::load::<BrainParams>("/", "brain", &[], &["time_mode:=realtime".into()])
+        .unwrap();
     let (brain, handle) = BrainNode::new(&ctx, "/", "brain", vec![], p).unwrap();
     let task = tokio::spawn(brain.run());
 

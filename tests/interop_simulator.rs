@@ -11,11 +11,12 @@ use std::time::Duration;
 use common::{context, corridor_scenario, write_scenarios};
 use futures::StreamExt;
 use serde_json::Value;
+use snn_nav_config::SimulatorParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_ros::qos;
 use snn_nav_session::{ScenarioSource, Session};
-use snn_nav_simulator_node::{Control, SimulatorNode, SimulatorParams};
+use snn_nav_simulator_node::{Control, SimulatorNode};
 use snn_nav_testkit::{Running, inspect};
 use snn_nav_world::ScenarioSet;
 
@@ -64,7 +65,7 @@ async fn cyclone_lists_echoes_and_drives_the_simulator() {
         format!("episodes.scenario_file:={file}"),
         "episodes.phase:=interop".into(),
     ];
-    let p = SimulatorParams::load("/", "simulator", &[], &overrides).unwrap();
+    let p = snn_nav_config::load::<SimulatorParams>("/", "simulator", &[], &overrides).unwrap();
 
     // What frame 0 must contain, from the same pure session.
     let (mut expected, _) = Session::new(

@@ -5,8 +5,9 @@
 use std::collections::HashMap;
 
 use snn_nav_brain::Phase;
+use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
-use snn_nav_launcher::{Configs, dds};
+use snn_nav_launcher::dds;
 use snn_nav_session::ScenarioSource;
 
 fn means(net: &snn_nav_spiking::Network) -> HashMap<(String, String), f64> {
@@ -73,7 +74,7 @@ async fn a_pretrained_network_reaches_the_target_over_dds() {
     )
     .unwrap();
     let setup = c.setup();
-    let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
+    let mut brain = BrainController::new(c.brain.brain.clone(), c.launcher.seed, 0.0).unwrap();
     let brain = tokio::task::spawn_blocking(move || {
         run_experiment(&setup, &mut brain, true).unwrap();
         brain
@@ -81,7 +82,7 @@ async fn a_pretrained_network_reaches_the_target_over_dds() {
     .await
     .unwrap();
     // The brain node's own state-file format.
-    snn_nav_brain_node::node::save_state(&state, brain.brain().network()).unwrap();
+    snn_nav_brain_node::state::save_state(&state, brain.brain().network()).unwrap();
     // A fresh brain node loads it and is tested over DDS.
     let c = Configs::load(
         &[],

@@ -3,8 +3,9 @@
 //! held readings after `lockstep_grace` instead of deadlocking, and does
 //! exactly what the in-process experiment does with the same losses.
 
+use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
-use snn_nav_launcher::{Configs, dds};
+use snn_nav_launcher::dds;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn lost_sensor_messages_are_held_over_dds_as_in_process() {
@@ -24,7 +25,7 @@ async fn lost_sensor_messages_are_held_over_dds_as_in_process() {
     let dds = dds::run_dds(&c, &dds::Placement::loopback(37), true)
         .await
         .unwrap();
-    let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
+    let mut brain = BrainController::new(c.brain.brain.clone(), c.launcher.seed, 0.0).unwrap();
     let local =
         tokio::task::spawn_blocking(move || run_experiment(&c.setup(), &mut brain, true).unwrap())
             .await

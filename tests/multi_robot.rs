@@ -3,8 +3,9 @@
 //! (in-process, which equals a lone DDS run: see `experiment_dds.rs`) with
 //! the same seed. Any cross-talk would change them.
 
+use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, ExperimentResult, run_experiment};
-use snn_nav_launcher::{Configs, dds};
+use snn_nav_launcher::dds;
 use snn_nav_ros::DdsScope;
 
 const DOMAIN: u16 = 71;
@@ -21,7 +22,7 @@ fn configs(k: u64) -> Configs {
 }
 
 fn alone(c: &Configs) -> ExperimentResult {
-    let mut brain = BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
+    let mut brain = BrainController::new(c.brain.brain.clone(), c.launcher.seed, 0.0).unwrap();
     run_experiment(&c.setup(), &mut brain, true).unwrap()
 }
 

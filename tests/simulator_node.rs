@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 
 use common::{client_node, context, corridor_scenario, wait_for, write_scenarios};
 use futures::StreamExt;
+use snn_nav_config::SimulatorParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, Vector3};
 use snn_nav_msgs::msg::EpisodeEvent;
@@ -15,7 +16,7 @@ use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_msgs::sensor_msgs::Range;
 use snn_nav_msgs::std_msgs::Float64MultiArray;
 use snn_nav_ros::qos;
-use snn_nav_simulator_node::{Control, SimulatorNode, SimulatorParams};
+use snn_nav_simulator_node::{Control, SimulatorNode};
 
 fn twist(linear: f64, angular: f64) -> Twist {
     Twist {
@@ -37,7 +38,8 @@ fn stamp_ns(o: &Odometry) -> u64 {
 }
 
 fn params(overrides: &[String]) -> SimulatorParams {
-    SimulatorParams::load("/", "simulator", &[], overrides).expect("simulator parameters")
+    snn_nav_config::load::<SimulatorParams>("/", "simulator", &[], overrides)
+        .expect("simulator parameters")
 }
 
 /// Lockstep: drive forward at 0.2 m/s, answering each frame. After one

@@ -10,16 +10,18 @@ use std::time::{Duration, Instant};
 
 use common::{client_node, context};
 use futures::StreamExt;
-use snn_nav_brain_node::{BrainNode, BrainParams};
+use snn_nav_brain_node::BrainNode;
+use snn_nav_config::BrainParams;
+use snn_nav_config::RewardParams;
+use snn_nav_config::SimulatorParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::builtin_interfaces::Time;
 use snn_nav_msgs::geometry_msgs::Twist;
 use snn_nav_msgs::msg::{ColourReading, Reward};
 use snn_nav_msgs::sensor_msgs::Range;
 use snn_nav_msgs::std_msgs::{ColorRGBA, Float32, Header};
-use snn_nav_reward_node::{RewardNode, RewardParams};
+use snn_nav_reward_node::RewardNode;
 use snn_nav_ros::qos;
-use snn_nav_simulator_node::SimulatorParams;
 use snn_nav_world::{Scenario, World};
 
 const DOMAIN: u16 = 51;
@@ -38,12 +40,12 @@ fn header(ns: u64, frame: &str) -> Header {
 async fn brain_drives_a_stand_in_robot_rewarded_by_the_reward_node() {
     // The brain, lockstep, waiting for the reward of each frame.
     let brain_ctx = context(DOMAIN);
-    let bp = BrainParams::load("/", "brain", &[], &[]).unwrap();
+    let bp = snn_nav_config::load::<BrainParams>("/", "brain", &[], &[]).unwrap();
     let (brain, brain_handle) = BrainNode::new(&brain_ctx, "/", "brain", vec![], bp).unwrap();
     let brain_task = tokio::spawn(brain.run());
     // The reward node, from sensors only.
     let reward_ctx = context(DOMAIN);
-    let rp = RewardParams::load("/", "reward", &[], &[]).unwrap();
+    let rp = snn_nav_config::load::<RewardParams>("/", "reward", &[], &[]).unwrap();
     let reward_node = RewardNode::new(&reward_ctx, "/", "reward", vec![], rp).unwrap();
     let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
     let reward_task = tokio::spawn(reward_node.run(async {
@@ -53,7 +55,7 @@ async fn brain_drives_a_stand_in_robot_rewarded_by_the_reward_node() {
     // The stand-in robot: some robot's own driver, with a world behind it
     // so that its readings respond to its motion. It publishes nothing but
     // ranges and colours.
-    let world_cfg = SimulatorParams::load("/", "simulator", &[], &[])
+    let world_cfg = snn_nav_config::load::<SimulatorParams>("/", "simulator", &[], &[])
         .unwrap()
         .world;
     let mut world = World::new(&world_cfg, Scenario::generate(&world_cfg, 3).unwrap(), 1).unwrap();

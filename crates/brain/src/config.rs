@@ -177,7 +177,7 @@ pub struct BrainConfig {
 impl BrainConfig {
     /// The brain node's top-level parameters that make up a `BrainConfig`
     /// (config/brain.yaml; the node's other parameters are its own), e.g.
-    /// for `snn_nav_params::Params::deserialize_keys`.
+    /// for `snn_nav_config::Params::deserialize_keys`.
     pub const PARAMETER_KEYS: [&'static str; 6] = [
         "network",
         "groups",

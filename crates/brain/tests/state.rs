@@ -1,7 +1,7 @@
 //! The brain's state round trip: encode, decode, continue = never stopped.
 
 use snn_nav_brain::{Brain, BrainConfig, BrainError, ColourSample, Phase, SensorInput, state};
-use snn_nav_params::{ParamFile, shipped};
+use snn_nav_config::{ParamFile, shipped};
 
 fn config() -> BrainConfig {
     ParamFile::parse(shipped::BRAIN, "config/brain.yaml")

@@ -3,11 +3,11 @@
 //! with TG, OG, NOISE as comma-separated lists and SEED the test scenarios'
 //! seed (default 2002).
 use snn_nav_brain::config::{DecodingConfig, EncodingConfig};
+use snn_nav_config::{ParamFile, shipped};
 use snn_nav_experiment::baselines::{Braitenberg, BraitenbergConfig};
 use snn_nav_experiment::{
     Protocol, RecordProtocol, Setup, TestProtocol, TrainProtocol, run_experiment,
 };
-use snn_nav_params::{ParamFile, shipped};
 
 fn main() {
     let sim = ParamFile::parse(shipped::SIMULATOR, "sim")

@@ -10,8 +10,8 @@
 
 use std::path::PathBuf;
 
+use snn_nav_config::{ParamFile, shipped};
 use snn_nav_experiment::ExperimentResult;
-use snn_nav_params::{ParamFile, shipped};
 use snn_nav_world::WorldConfig;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

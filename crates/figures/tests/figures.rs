@@ -3,12 +3,12 @@
 
 use std::path::Path;
 
+use snn_nav_config::{ParamFile, shipped};
 use snn_nav_experiment::{
     Block, EpisodeRecord, ExperimentResult, PhaseResult, RasterRecord, WeightChange, WeightMatrix,
     WeightSample,
 };
 use snn_nav_figures::{FIGURES, FigureError, FigureOutcome, write_figures, written_paths};
-use snn_nav_params::{ParamFile, shipped};
 use snn_nav_world::{Outcome, Scenario, WorldConfig};
 
 /// The shipped world with the launcher's obstacle count.

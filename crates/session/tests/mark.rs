@@ -1,7 +1,7 @@
 //! Marks and resumes: a session rebuilt from a mark taken at an episode
 //! start goes on exactly as the original, faults and budget included.
 
-use snn_nav_params::{ParamFile, shipped};
+use snn_nav_config::{ParamFile, shipped};
 use snn_nav_reward::RewardConfig;
 use snn_nav_session::{
     Command, Event, FaultConfig, Frame, ScenarioSource, Session, SessionConfig, SessionMark,

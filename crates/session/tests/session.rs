@@ -1,6 +1,6 @@
 //! The episode protocol: frames, terminal frames, time, budgets, replay.
 
-use snn_nav_params::{ParamFile, shipped};
+use snn_nav_config::{ParamFile, shipped};
 use snn_nav_reward::{Cause, RewardConfig};
 use snn_nav_session::{Command, Event, FaultConfig, ScenarioSource, Session, SessionConfig};
 use snn_nav_world::{Outcome, ScenarioSet, WorldConfig};

@@ -19,35 +19,34 @@
 //! out-of-range intensity, a non-finite reward is dropped with a
 //! rate-limited warning naming the topic. A sensor that goes silent for
 //! `sensor_timeout` stops the robot and pauses the network (no dopamine
-//! from stale data) until it returns.
+//! from stale data) until it returns. How the node paces itself is in
+//! [`crate::lockstep`] and [`crate::realtime`].
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use ros2_client::{Context, NodeOptions, Publisher};
 use snn_nav_brain::record::{Recorder, Records};
-use snn_nav_brain::{Action, Brain, ColourSample, Filled, Phase, SensorHold, SensorInput};
+use snn_nav_brain::{Action, Brain, Phase, SensorHold, SensorInput};
+use snn_nav_config::{BrainParams, BrainTimeMode};
 use snn_nav_msgs::RosMessage;
-use snn_nav_msgs::geometry_msgs::{Twist, Vector3};
-use snn_nav_msgs::msg::{ColourReading, GroupWeights, Reward, SpikeCounts};
-use snn_nav_msgs::sensor_msgs::Range;
-use snn_nav_msgs::std_msgs::{Float32, Header, String as RosString};
+use snn_nav_msgs::geometry_msgs::Twist;
+use snn_nav_msgs::msg::{GroupWeights, Reward, SpikeCounts};
+use snn_nav_msgs::std_msgs::{Float32, String as RosString};
 use snn_nav_persist::CheckpointStore;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
-use snn_nav_spiking::{Network, NetworkConfig};
+use snn_nav_spiking::Network;
+use snn_nav_wire::commands::twist;
+use snn_nav_wire::inputs::{Dropped, Reading, subscribe_sensors};
+use snn_nav_wire::reward::reward_value;
+use snn_nav_wire::time::{header, stamp_ns};
 use tokio::sync::{mpsc, oneshot};
 use tracing::{info, warn};
 
-use crate::params::{BrainParams, BrainTimeMode};
-
-/// Envelope kind of the brain's state files.
-pub const STATE_KIND: &str = "snn-nav/brain-network";
-/// Envelope version of the brain's state files.
-pub const STATE_VERSION: u32 = 1;
+use crate::state::{checkpoint_store, initial_brain, save_checkpoint, save_state};
 
 /// Why the node stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -58,17 +57,31 @@ pub enum BrainNodeError {
     /// The brain refused its config or its state.
     #[error(transparent)]
     Brain(#[from] snn_nav_brain::BrainError),
-    /// A state file could not be read, written or decoded.
-    #[error("{path}: {message}")]
+    /// A state file or checkpoint could not be read, written or decoded.
+    #[error("{}: {source}", path.display())]
     State {
-        /// The file.
+        /// The file or directory.
         path: PathBuf,
         /// What went wrong.
-        message: String,
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
     /// Publishing failed.
     #[error(transparent)]
     Publish(#[from] snn_nav_ros::PublishError),
+}
+
+impl BrainNodeError {
+    /// A state file error at `path`.
+    pub fn state(
+        path: impl Into<PathBuf>,
+        source: impl std::error::Error + Send + Sync + 'static,
+    ) -> Self {
+        Self::State {
+            path: path.into(),
+            source: Box::new(source),
+        }
+    }
 }
 
 /// Requests from whoever runs the node in-process.
@@ -144,79 +157,33 @@ pub struct BrainSummary {
     pub held: u64,
 }
 
-#[derive(Debug, Clone, Copy)]
-enum Part {
-    Range(usize, f32),
-    Colour(usize, ColourSample),
+/// One part of a frame: a sensor reading, or the frame's reward.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Part {
+    /// Slots 0-3.
+    Sensor(Reading),
+    /// Slot [`REWARD_SLOT`]: value and cause code.
     Reward(f32, u8),
 }
 
-enum In {
-    Part { stamp: u64, part: Part },
+/// The slot of a frame's reward, after the four sensors.
+pub(crate) const REWARD_SLOT: usize = 4;
+
+/// What the node's loop takes from its subscriptions.
+pub(crate) enum In {
+    /// A part of the frame stamped `stamp`.
+    Part {
+        /// Stamp (ns).
+        stamp: u64,
+        /// Slot: 0-3 sensors, [`REWARD_SLOT`] reward.
+        slot: usize,
+        /// The part.
+        part: Part,
+    },
+    /// A phase request on `~/phase`.
     Phase(String),
-    Bad { topic: &'static str, why: String },
-}
-
-#[derive(Debug, Default, Clone, Copy)]
-struct Partial {
-    range: [Option<f32>; 2],
-    colour: [Option<ColourSample>; 2],
-    reward: Option<(f32, u8)>,
-    first_seen: Option<Instant>,
-    /// The grace passed and the held readings could not complete it.
-    hold_tried: bool,
-}
-
-impl Partial {
-    fn add(&mut self, p: Part) {
-        self.first_seen.get_or_insert_with(Instant::now);
-        match p {
-            Part::Range(s, r) => self.range[s] = Some(r),
-            Part::Colour(s, c) => self.colour[s] = Some(c),
-            Part::Reward(r, c) => self.reward = Some((r, c)),
-        }
-    }
-
-    /// When this frame stops waiting: `grace` after its first part for a
-    /// completion from held readings, then `timeout` for giving up.
-    fn deadline(&self, grace: Duration, timeout: Duration) -> Option<Instant> {
-        let wait = if self.hold_tried {
-            timeout
-        } else {
-            grace.min(timeout)
-        };
-        self.first_seen.map(|t| t + wait)
-    }
-
-    /// The reward part, or none needed.
-    fn reward_part(&self, need_reward: bool) -> Option<(f32, u8)> {
-        match (self.reward, need_reward) {
-            (Some(r), _) => Some(r),
-            (None, false) => Some((0.0, Reward::NONE)),
-            (None, true) => None,
-        }
-    }
-
-    fn complete(&self, need_reward: bool) -> Option<(SensorInput, (f32, u8))> {
-        let [Some(r0), Some(r1)] = self.range else {
-            return None;
-        };
-        let [Some(c0), Some(c1)] = self.colour else {
-            return None;
-        };
-        let reward = match (self.reward, need_reward) {
-            (Some(r), _) => r,
-            (None, false) => (0.0, Reward::NONE),
-            (None, true) => return None,
-        };
-        Some((
-            SensorInput {
-                range: [r0, r1],
-                colour: [c0, c1],
-            },
-            reward,
-        ))
-    }
+    /// A dropped message.
+    Bad(Dropped),
 }
 
 struct Pubs {
@@ -228,107 +195,22 @@ struct Pubs {
 
 /// The brain node, ready to [`run`](BrainNode::run).
 pub struct BrainNode {
-    params: BrainParams,
+    pub(crate) params: BrainParams,
     node: RosNode,
     brain: Brain,
     pubs: Pubs,
     incoming: mpsc::Receiver<In>,
     rewards: mpsc::Receiver<In>,
     control: mpsc::UnboundedReceiver<BrainControl>,
-    throttle: WarnThrottle,
-    summary: BrainSummary,
+    pub(crate) throttle: WarnThrottle,
+    pub(crate) summary: BrainSummary,
     store: Option<CheckpointStore>,
     last_checkpoint_ns: u64,
     last_weights_ns: Option<u64>,
     motor_names: Vec<String>,
     recorder: Recorder,
     last_stamp: u64,
-    hold: SensorHold,
-}
-
-/// Checks a range reading; REP-117 allows ±inf, nothing else non-finite or
-/// negative.
-pub fn check_range(r: &Range) -> Result<f32, String> {
-    let x = r.range;
-    if x.is_nan() {
-        Err("range is NaN".into())
-    } else if x.is_finite() && x < 0.0 {
-        Err(format!("negative range {x} m"))
-    } else {
-        Ok(x)
-    }
-}
-
-/// Checks a colour reading.
-pub fn check_colour(c: &ColourReading) -> Result<ColourSample, String> {
-    let k = &c.colour;
-    for (name, v) in [("r", k.r), ("g", k.g), ("b", k.b), ("a", k.a)] {
-        if !v.is_finite() {
-            return Err(format!("colour.{name} is {v}"));
-        }
-    }
-    if !(c.intensity.is_finite() && (0.0..=1.0).contains(&c.intensity)) {
-        return Err(format!("intensity {} outside [0, 1]", c.intensity));
-    }
-    Ok(ColourSample {
-        r: k.r,
-        g: k.g,
-        b: k.b,
-        a: k.a,
-        intensity: c.intensity,
-    })
-}
-
-fn stamp_ns(h: &Header) -> u64 {
-    (h.stamp.sec.max(0) as u64) * 1_000_000_000 + u64::from(h.stamp.nanosec.min(999_999_999))
-}
-
-fn twist(a: Action) -> Twist {
-    Twist {
-        linear: Vector3 {
-            x: a.linear,
-            y: 0.0,
-            z: 0.0,
-        },
-        angular: Vector3 {
-            x: 0.0,
-            y: 0.0,
-            z: a.angular,
-        },
-    }
-}
-
-/// Loads the brain's network from a sealed state file; a network of
-/// another shape than `cfg` is refused.
-pub fn load_state(path: &Path, cfg: &NetworkConfig) -> Result<Network, BrainNodeError> {
-    let payload = snn_nav_persist::load(path, STATE_KIND, STATE_VERSION).map_err(|e| {
-        BrainNodeError::State {
-            path: path.to_owned(),
-            message: e.to_string(),
-        }
-    })?;
-    decode_network(path, &payload, cfg)
-}
-
-fn decode_network(
-    path: &Path,
-    payload: &[u8],
-    cfg: &NetworkConfig,
-) -> Result<Network, BrainNodeError> {
-    Network::decode_matching(payload, cfg).map_err(|e| BrainNodeError::State {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })
-}
-
-/// Saves the brain's network to a sealed state file, atomically.
-pub fn save_state(path: &Path, net: &Network) -> Result<(), BrainNodeError> {
-    snn_nav_persist::save(path, STATE_KIND, STATE_VERSION, &net.encode()).map_err(|e| {
-        BrainNodeError::State {
-            path: path.to_owned(),
-            message: e.to_string(),
-        }
-    })
+    pub(crate) hold: SensorHold,
 }
 
 impl BrainNode {
@@ -341,84 +223,48 @@ impl BrainNode {
         remaps: Vec<RemapRule>,
         params: BrainParams,
     ) -> Result<(Self, BrainHandle), BrainNodeError> {
-        let cfg = params.brain_config();
-        let store = (!params.checkpoint.dir.is_empty()).then(|| {
-            CheckpointStore::new(
-                &params.checkpoint.dir,
-                "brain",
-                STATE_KIND,
-                STATE_VERSION,
-                params.checkpoint.keep,
-            )
-        });
-        let state = Path::new(&params.state_file);
-        let mut brain = if !params.state_file.is_empty() && state.exists() {
-            let net = load_state(state, &cfg.network)?;
-            info!(path = %state.display(), "loaded network state");
-            Brain::with_network(cfg, net, params.seed)?
-        } else if let Some(loaded) = store
-            .as_ref()
-            .map(|s| s.load_latest())
-            .transpose()
-            .map_err(|e| BrainNodeError::State {
-                path: PathBuf::from(&params.checkpoint.dir),
-                message: e.to_string(),
-            })?
-            .flatten()
-        {
-            for (p, e) in &loaded.skipped {
-                warn!(path = %p.display(), "skipped a bad checkpoint: {e}");
-            }
-            let net = decode_network(&loaded.path, &loaded.payload, &cfg.network)?;
-            info!(path = %loaded.path.display(), "resumed from checkpoint");
-            Brain::with_network(cfg, net, params.seed)?
-        } else {
-            Brain::new(cfg, params.seed)?
-        };
-        brain.set_phase(params.phase)?;
+        let store = checkpoint_store(&params);
+        let mut brain = initial_brain(&params, store.as_ref())?;
+        brain.set_phase(params.node.phase)?;
 
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
         let (tx, incoming) = mpsc::channel(4096);
         // Rewards have a queue of their own, so that a flood of them cannot
         // crowd out the sensors.
         let (reward_tx, rewards) = mpsc::channel(4096);
-        let sensor = qos::sensor_data();
-        for (side, topic) in [(0usize, "ultrasonic/left"), (1, "ultrasonic/right")] {
-            let sub = node.subscription::<Range>(topic, Range::type_name(), sensor.clone())?;
-            spawn_reader_checked(sub, topic, tx.clone(), move |m: Range| {
-                check_range(&m).map(|r| In::Part {
-                    stamp: stamp_ns(&m.header),
-                    part: Part::Range(side, r),
-                })
-            });
-        }
-        for (side, topic) in [(0usize, "colour/left"), (1, "colour/right")] {
-            let sub = node.subscription::<ColourReading>(
-                topic,
-                ColourReading::type_name(),
-                sensor.clone(),
-            )?;
-            spawn_reader_checked(sub, topic, tx.clone(), move |m: ColourReading| {
-                check_colour(&m).map(|c| In::Part {
-                    stamp: stamp_ns(&m.header),
-                    part: Part::Colour(side, c),
-                })
-            });
-        }
+        subscribe_sensors(&mut node, &tx, |r| match r {
+            Ok(p) => In::Part {
+                stamp: p.stamp,
+                slot: p.slot,
+                part: Part::Sensor(p.reading),
+            },
+            Err(d) => In::Bad(d),
+        })?;
         let sub = node.subscription::<Reward>("reward", Reward::type_name(), qos::reliable())?;
-        spawn_reader_checked(sub, "reward", reward_tx, |m: Reward| {
-            if m.reward.is_finite() {
-                Ok(In::Part {
-                    stamp: stamp_ns(&m.header),
-                    part: Part::Reward(m.reward, m.cause),
-                })
-            } else {
-                Err(format!("non-finite reward {}", m.reward))
+        spawn_reader(sub, reward_tx, |r: Result<Reward, String>| {
+            match r.map_err(|e| format!("undecodable: {e}")).and_then(|m| {
+                reward_value(&m).map(|(value, cause)| (stamp_ns(&m.header), value, cause))
+            }) {
+                Ok((stamp, value, cause)) => In::Part {
+                    stamp,
+                    slot: REWARD_SLOT,
+                    part: Part::Reward(value, cause),
+                },
+                Err(why) => In::Bad(Dropped {
+                    topic: "reward",
+                    why,
+                }),
             }
         });
         let sub =
             node.subscription::<RosString>("~/phase", RosString::type_name(), qos::reliable())?;
-        spawn_reader_checked(sub, "~/phase", tx, |m: RosString| Ok(In::Phase(m.data)));
+        spawn_reader(sub, tx, |r: Result<RosString, String>| match r {
+            Ok(m) => In::Phase(m.data),
+            Err(e) => In::Bad(Dropped {
+                topic: "~/phase",
+                why: format!("undecodable: {e}"),
+            }),
+        });
 
         let pubs = Pubs {
             cmd: node.publisher("cmd_vel", Twist::type_name(), qos::reliable())?,
@@ -434,12 +280,15 @@ impl BrainNode {
                 qos::reliable(),
             )?,
         };
-        let mut recorder = Recorder::new(params.record_raster_seconds, params.control_period);
+        let mut recorder = Recorder::new(
+            params.node.record_raster_seconds,
+            params.node.control_period,
+        );
         recorder.phase_started(&mut brain, 0.0);
         let (ctl_tx, control) = mpsc::unbounded_channel();
-        let g = &params.groups;
+        let g = &params.brain.groups;
         let motor_names = vec![g.motor_left.clone(), g.motor_right.clone()];
-        let hold = SensorHold::new(params.encoding.hold_periods);
+        let hold = SensorHold::new(params.brain.encoding.hold_periods);
         Ok((
             Self {
                 hold,
@@ -467,12 +316,12 @@ impl BrainNode {
     /// saves the state file if one is configured.
     pub async fn run(mut self) -> Result<BrainSummary, BrainNodeError> {
         info!(
-            node = %format!("{}/{}", self.node.namespace(), self.node.name()),
-            mode = ?self.params.time_mode,
+            node = %snn_nav_ros::names::fully_qualified(self.node.namespace(), self.node.name()),
+            mode = ?self.params.node.time_mode,
             phase = %self.brain.phase(),
             "brain running"
         );
-        let result = match self.params.time_mode {
+        let result = match self.params.node.time_mode {
             BrainTimeMode::Lockstep => self.run_lockstep().await,
             BrainTimeMode::Realtime => self.run_realtime().await,
         };
@@ -481,23 +330,35 @@ impl BrainNode {
     }
 
     fn save_on_exit(&mut self) -> Result<(), BrainNodeError> {
-        if !self.params.state_file.is_empty() {
-            save_state(Path::new(&self.params.state_file), self.brain.network())?;
-            info!(path = %self.params.state_file, "saved network state");
+        if !self.params.node.state_file.is_empty() {
+            save_state(
+                Path::new(&self.params.node.state_file),
+                self.brain.network(),
+            )?;
+            info!(path = %self.params.node.state_file, "saved network state");
         }
         if let Some(store) = &self.store {
-            store
-                .save(&self.brain.network().encode())
-                .map_err(|e| BrainNodeError::State {
-                    path: store.dir().to_owned(),
-                    message: e.to_string(),
-                })?;
+            save_checkpoint(store, self.brain.network())?;
         }
         Ok(())
     }
 
+    /// The next control request, or else the next message from the sensor
+    /// or the reward queue (sensors first when both are ready).
+    pub(crate) async fn next(&mut self) -> Option<Next> {
+        // Control requests first: they are rare, and must not wait behind
+        // a stream of readings.
+        tokio::select! {
+            biased;
+            c = self.control.recv() => Some(Next::Control(c)),
+            Some(m) = self.incoming.recv() => Some(Next::In(m)),
+            Some(m) = self.rewards.recv() => Some(Next::In(m)),
+            else => None,
+        }
+    }
+
     /// Handles a control request; returns false on shutdown.
-    fn control(&mut self, c: Option<BrainControl>) -> Result<bool, BrainNodeError> {
+    pub(crate) fn control(&mut self, c: Option<BrainControl>) -> Result<bool, BrainNodeError> {
         match c {
             Some(BrainControl::SetPhase(p, ack)) => {
                 self.switch_phase(p)?;
@@ -509,11 +370,14 @@ impl BrainNode {
                 Ok(true)
             }
             Some(BrainControl::Save(ack)) => {
-                let r = if self.params.state_file.is_empty() {
+                let r = if self.params.node.state_file.is_empty() {
                     Err("no state_file configured".to_owned())
                 } else {
-                    save_state(Path::new(&self.params.state_file), self.brain.network())
-                        .map_err(|e| e.to_string())
+                    save_state(
+                        Path::new(&self.params.node.state_file),
+                        self.brain.network(),
+                    )
+                    .map_err(|e| e.to_string())
                 };
                 let _ = ack.send(r);
                 Ok(true)
@@ -526,12 +390,46 @@ impl BrainNode {
         }
     }
 
-    fn publish_cmd(&self, a: Action) -> Result<(), BrainNodeError> {
+    /// Handles what is not a frame part: a dropped message or a phase
+    /// request.
+    pub(crate) fn other_input(&mut self, m: In) -> Result<(), BrainNodeError> {
+        match m {
+            In::Bad(Dropped { topic, why }) => {
+                self.summary.dropped += 1;
+                warn_throttled!(self.throttle, topic, "{topic}: dropped ({why})");
+            }
+            In::Phase(text) => match text.parse::<Phase>() {
+                Ok(p) => self.switch_phase(p)?,
+                Err(e) => {
+                    self.summary.dropped += 1;
+                    warn_throttled!(self.throttle, "~/phase", "~/phase: {e}");
+                }
+            },
+            In::Part { .. } => {}
+        }
+        Ok(())
+    }
+
+    fn switch_phase(&mut self, p: Phase) -> Result<(), BrainNodeError> {
+        self.brain.set_phase(p)?;
+        let t = self.last_stamp as f64 * 1e-9;
+        self.recorder.phase_started(&mut self.brain, t);
+        info!(phase = %p, "phase switched");
+        Ok(())
+    }
+
+    pub(crate) fn publish_cmd(&self, a: Action) -> Result<(), BrainNodeError> {
         Ok(self.pubs.cmd.send("cmd_vel", twist(a))?)
     }
 
+    /// Stops the robot (a silent sensor): a zero command, nothing learned.
+    pub(crate) fn stop(&mut self) -> Result<(), BrainNodeError> {
+        self.summary.paused += 1;
+        self.publish_cmd(Action::default())
+    }
+
     /// One period on complete input, then its outputs.
-    fn tick(
+    pub(crate) fn tick(
         &mut self,
         stamp: u64,
         input: &SensorInput,
@@ -545,13 +443,21 @@ impl BrainNode {
         self.recorder.after_tick(&mut self.brain);
         self.summary.ticks += 1;
         self.publish_cmd(action)?;
-        let header = Header {
-            stamp: snn_nav_msgs::builtin_interfaces::Time {
-                sec: (stamp / 1_000_000_000).min(i32::MAX as u64) as i32,
-                nanosec: (stamp % 1_000_000_000) as u32,
-            },
-            frame_id: String::new(),
-        };
+        self.publish_outputs(stamp)?;
+        if let Some(store) = &self.store {
+            let interval = (self.params.node.checkpoint.interval * 1e9) as u64;
+            if stamp >= self.last_checkpoint_ns + interval {
+                self.last_checkpoint_ns = stamp;
+                save_checkpoint(store, self.brain.network())?;
+            }
+        }
+        Ok(action)
+    }
+
+    /// The period's dopamine and motor spike counts, and the group weights
+    /// when they are due.
+    fn publish_outputs(&mut self, stamp: u64) -> Result<(), BrainNodeError> {
+        let header = header(stamp, "");
         self.pubs.dopamine.send(
             "~/dopamine",
             Float32 {
@@ -569,10 +475,10 @@ impl BrainNode {
                     .map(|&c| c.min(u64::from(u32::MAX)) as u32)
                     .collect(),
                 neurons: Vec::new(),
-                window: f64::from(self.params.encoding.period_ms) * 1e-3,
+                window: f64::from(self.params.brain.encoding.period_ms) * 1e-3,
             },
         )?;
-        let period_ns = (self.params.group_weights_period * 1e9) as u64;
+        let period_ns = (self.params.node.group_weights_period * 1e9) as u64;
         if self.last_weights_ns.is_none_or(|t| stamp >= t + period_ns) {
             self.last_weights_ns = Some(stamp);
             let gw = self.brain.group_weights();
@@ -586,293 +492,33 @@ impl BrainNode {
                 },
             )?;
         }
-        if let Some(store) = &self.store {
-            let interval = (self.params.checkpoint.interval * 1e9) as u64;
-            if stamp >= self.last_checkpoint_ns + interval {
-                self.last_checkpoint_ns = stamp;
-                store
-                    .save(&self.brain.network().encode())
-                    .map_err(|e| BrainNodeError::State {
-                        path: store.dir().to_owned(),
-                        message: e.to_string(),
-                    })?;
-            }
-        }
-        Ok(action)
-    }
-
-    fn switch_phase(&mut self, p: Phase) -> Result<(), BrainNodeError> {
-        self.brain.set_phase(p)?;
-        let t = self.last_stamp as f64 * 1e-9;
-        self.recorder.phase_started(&mut self.brain, t);
-        info!(phase = %p, "phase switched");
         Ok(())
     }
 
-    fn phase_message(&mut self, text: &str) -> Result<(), BrainNodeError> {
-        match text.parse::<Phase>() {
-            Ok(p) => self.switch_phase(p)?,
-            Err(e) => {
-                self.summary.dropped += 1;
-                warn_throttled!(self.throttle, "~/phase", "~/phase: {e}");
-            }
-        }
-        Ok(())
+    /// Warns (rate-limited) that the robot stopped for a silent sensor.
+    pub(crate) fn warn_silent(&mut self, what: &str) {
+        warn_throttled!(
+            self.throttle,
+            "silent",
+            "{what}: robot stopped, learning paused"
+        );
     }
 
-    async fn run_lockstep(&mut self) -> Result<(), BrainNodeError> {
-        let timeout = Duration::from_secs_f64(self.params.sensor_timeout);
-        let grace = Duration::from_secs_f64(self.params.lockstep_grace);
-        let need_reward = self.params.require_reward;
-        let mut pending: BTreeMap<u64, Partial> = BTreeMap::new();
-        let mut last: Option<(u64, Action)> = None;
-        let mut repeat: Partial = Partial::default();
-        let mut stopped_for: Option<u64> = None;
-        loop {
-            let deadline = pending
-                .values()
-                .filter_map(|p| p.deadline(grace, timeout))
-                .min();
-            tokio::select! {
-                m = next_in(&mut self.incoming, &mut self.rewards) => {
-                    let Some(m) = m else { return Ok(()) };
-                    match m {
-                        In::Bad { topic, why } => {
-                            self.summary.dropped += 1;
-                            warn_throttled!(self.throttle, topic, "{topic}: dropped ({why})");
-                        }
-                        In::Phase(p) => self.phase_message(&p)?,
-                        In::Part { stamp, part } => {
-                            if let Some((t, action)) = last
-                                && stamp <= t
-                            {
-                                // A frame already answered, sent again (the
-                                // simulator re-sends when our answer was lost).
-                                if stamp == t {
-                                    repeat.add(part);
-                                    if repeat.complete(need_reward).is_some() {
-                                        repeat = Partial::default();
-                                        self.summary.repeats += 1;
-                                        self.publish_cmd(action)?;
-                                    }
-                                }
-                                continue;
-                            }
-                            let p = pending.entry(stamp).or_default();
-                            p.add(part);
-                            if let Some((input, reward)) = p.complete(need_reward) {
-                                // Older incomplete frames will never complete.
-                                pending = pending.split_off(&(stamp + 1));
-                                // Keeps the held readings current.
-                                let _ = self.hold.fill(
-                                    input.range.map(Some),
-                                    input.colour.map(Some),
-                                );
-                                repeat = Partial::default();
-                                if stopped_for.take().is_some() {
-                                    info!("sensors back: resuming");
-                                }
-                                let action = self.tick(stamp, &input, reward)?;
-                                last = Some((stamp, action));
-                            } else if pending.len() > 16 {
-                                let oldest = *pending.keys().next().expect("non-empty");
-                                pending.remove(&oldest);
-                            }
-                        }
-                    }
-                }
-                c = self.control.recv() => {
-                    if !self.control(c)? {
-                        return Ok(());
-                    }
-                }
-                _ = async {
-                    match deadline {
-                        Some(d) => tokio::time::sleep_until(d.into()).await,
-                        None => std::future::pending().await,
-                    }
-                } => {
-                    let (&stamp, p) = pending
-                        .iter_mut()
-                        .min_by_key(|(_, p)| p.deadline(grace, timeout))
-                        .expect("deadline implies a pending frame");
-                    if !p.hold_tried {
-                        // Lost messages: complete the frame from the last
-                        // readings while they are recent enough.
-                        p.hold_tried = true;
-                        if let Some(reward) = p.reward_part(need_reward)
-                            && let Filled::Held { input, held } = self.hold.fill(p.range, p.colour)
-                        {
-                            let names = ["ultrasonic/left", "ultrasonic/right", "colour/left", "colour/right"];
-                            let which: Vec<&str> = (0..4).filter(|&k| held[k]).map(|k| names[k]).collect();
-                            warn_throttled!(
-                                self.throttle,
-                                "held",
-                                "lockstep: frame at t = {:.3} s still missing {} after {:.2} s: last readings held",
-                                stamp as f64 * 1e-9,
-                                which.join(", "),
-                                grace.as_secs_f64()
-                            );
-                            self.summary.held += 1;
-                            pending = pending.split_off(&(stamp + 1));
-                            repeat = Partial::default();
-                            if stopped_for.take().is_some() {
-                                info!("sensors back: resuming");
-                            }
-                            let action = self.tick(stamp, &input, reward)?;
-                            last = Some((stamp, action));
-                        }
-                        continue;
-                    }
-                    // A frame stayed incomplete: a sensor is silent. Stop the
-                    // robot, learn nothing from it, and move on.
-                    let missing = describe_missing(p, need_reward);
-                    self.summary.paused += 1;
-                    warn_throttled!(
-                        self.throttle,
-                        "silent",
-                        "no complete frame for {:.2} s (missing: {missing}): robot stopped, learning paused",
-                        timeout.as_secs_f64()
-                    );
-                    stopped_for = Some(stamp);
-                    pending.remove(&stamp);
-                    self.publish_cmd(Action::default())?;
-                    last = Some((stamp, Action::default()));
-                }
-            }
-        }
+    /// Logs that the sensors are back.
+    pub(crate) fn resumed() {
+        info!("sensors back: resuming");
     }
 
-    async fn run_realtime(&mut self) -> Result<(), BrainNodeError> {
-        let period = Duration::from_secs_f64(self.params.control_period);
-        let timeout = Duration::from_secs_f64(self.params.sensor_timeout);
-        let mut ticker = tokio::time::interval(period);
-        ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
-        let mut range: [Option<(Instant, f32)>; 2] = [None; 2];
-        let mut colour: [Option<(Instant, ColourSample)>; 2] = [None; 2];
-        let mut reward_sum = 0.0f32;
-        let mut reward_cause = Reward::NONE;
-        let mut latest_stamp = 0u64;
-        let mut paused = false;
-        let started = Instant::now();
-        loop {
-            tokio::select! {
-                _ = ticker.tick() => {
-                    let now = Instant::now();
-                    let fresh = |t: Option<Instant>| t.is_some_and(|t| now.duration_since(t) <= timeout);
-                    let all_fresh = range.iter().all(|r| fresh(r.map(|x| x.0)))
-                        && colour.iter().all(|c| fresh(c.map(|x| x.0)));
-                    if all_fresh {
-                        if paused {
-                            info!("sensors back: resuming");
-                            paused = false;
-                        }
-                        let input = SensorInput {
-                            range: range.map(|r| r.expect("fresh").1),
-                            colour: colour.map(|c| c.expect("fresh").1),
-                        };
-                        let r = (
-                            std::mem::take(&mut reward_sum),
-                            std::mem::replace(&mut reward_cause, Reward::NONE),
-                        );
-                        let stamp = if latest_stamp > 0 {
-                            latest_stamp
-                        } else {
-                            now.duration_since(started).as_nanos() as u64
-                        };
-                        self.tick(stamp, &input, r)?;
-                    } else {
-                        // Stale data teaches nothing: drop the rewards too.
-                        reward_sum = 0.0;
-                        self.summary.paused += 1;
-                        if !paused && now.duration_since(started) > timeout {
-                            warn!(
-                                "a sensor has been silent for over {:.2} s: robot stopped, learning paused",
-                                timeout.as_secs_f64()
-                            );
-                        }
-                        paused = true;
-                        self.publish_cmd(Action::default())?;
-                    }
-                }
-                m = next_in(&mut self.incoming, &mut self.rewards) => {
-                    let Some(m) = m else { return Ok(()) };
-                    match m {
-                        In::Bad { topic, why } => {
-                            self.summary.dropped += 1;
-                            warn_throttled!(self.throttle, topic, "{topic}: dropped ({why})");
-                        }
-                        In::Phase(p) => self.phase_message(&p)?,
-                        In::Part { stamp, part } => {
-                            let now = Instant::now();
-                            latest_stamp = latest_stamp.max(stamp);
-                            match part {
-                                Part::Range(s, r) => range[s] = Some((now, r)),
-                                Part::Colour(s, c) => colour[s] = Some((now, c)),
-                                // Bounded whatever the rate: dopamine is
-                                // clamped, so summing beyond it adds nothing.
-                                Part::Reward(r, c) => {
-                                    reward_sum = (reward_sum + r).clamp(-1e3, 1e3);
-                                    if c != Reward::NONE {
-                                        reward_cause = c;
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
-                c = self.control.recv() => {
-                    if !self.control(c)? {
-                        return Ok(());
-                    }
-                }
-            }
-        }
+    /// Warns once that a sensor is silent (realtime).
+    pub(crate) fn warn_once(message: &str) {
+        warn!("{message}");
     }
 }
 
-fn describe_missing(p: &Partial, need_reward: bool) -> String {
-    let mut m = Vec::new();
-    for (s, side) in ["left", "right"].iter().enumerate() {
-        if p.range[s].is_none() {
-            m.push(format!("ultrasonic/{side}"));
-        }
-        if p.colour[s].is_none() {
-            m.push(format!("colour/{side}"));
-        }
-    }
-    if need_reward && p.reward.is_none() {
-        m.push("reward".into());
-    }
-    m.join(", ")
-}
-
-/// The next message from the sensor or the reward queue (sensors first when
-/// both are ready); `None` once both are closed.
-async fn next_in(sensors: &mut mpsc::Receiver<In>, rewards: &mut mpsc::Receiver<In>) -> Option<In> {
-    tokio::select! {
-        biased;
-        Some(m) = sensors.recv() => Some(m),
-        Some(m) = rewards.recv() => Some(m),
-        else => None,
-    }
-}
-
-/// Reads `sub` in its own task; each message is checked by `check` into
-/// what the loop takes, or into a `Bad` naming the topic.
-fn spawn_reader_checked<T, F>(
-    sub: ros2_client::Subscription<T>,
-    topic: &'static str,
-    tx: mpsc::Sender<In>,
-    check: F,
-) where
-    T: serde::de::DeserializeOwned + Send + Sync + 'static,
-    F: Fn(T) -> Result<In, String> + Send + 'static,
-{
-    spawn_reader(sub, tx, move |r| {
-        match r.map_err(|e| format!("undecodable: {e}")).and_then(&check) {
-            Ok(m) => m,
-            Err(why) => In::Bad { topic, why },
-        }
-    });
+/// What the loop takes next: a message, or a control request.
+pub(crate) enum Next {
+    /// A message from a subscription.
+    In(In),
+    /// A control request (`None`: every handle dropped).
+    Control(Option<BrainControl>),
 }

@@ -5,13 +5,20 @@
 use anyhow::Context as _;
 use snn_nav_ros::process::NodeProcess;
 
-use crate::{BrainNode, BrainParams};
+use snn_nav_config::BrainParams;
+
+use crate::BrainNode;
 
 /// Runs the node with command-line `args` (without the program name) until
 /// SIGINT or SIGTERM.
 pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
     let p = NodeProcess::from_args("snn-nav-brain", "brain", args)?;
-    let params = BrainParams::load(&p.namespace, &p.name, &p.ros.params_files, &p.ros.params)?;
+    let params = snn_nav_config::load::<BrainParams>(
+        &p.namespace,
+        &p.name,
+        &p.ros.params_files,
+        &p.ros.params,
+    )?;
     NodeProcess::runtime()?.block_on(async move {
         let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
         let (node, handle) =

@@ -13,8 +13,9 @@
 
 use std::time::Instant;
 
+use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
-use snn_nav_launcher::{Configs, dds};
+use snn_nav_launcher::dds;
 
 const SIM_S: f64 = 200.0;
 const REPS: usize = 3;
@@ -41,7 +42,7 @@ fn main() {
         (0..REPS)
             .map(|_| {
                 let mut brain =
-                    BrainController::new(c.brain.brain_config(), c.launcher.seed, 0.0).unwrap();
+                    BrainController::new(c.brain.brain.clone(), c.launcher.seed, 0.0).unwrap();
                 let t0 = Instant::now();
                 let r = run_experiment(&c.setup(), &mut brain, true).unwrap();
                 (r.train.sim_seconds + r.test.sim_seconds) / t0.elapsed().as_secs_f64()

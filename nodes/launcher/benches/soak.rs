@@ -8,7 +8,8 @@
 use std::time::{Duration, Instant};
 
 use snn_nav_brain::Phase;
-use snn_nav_launcher::{Configs, dds};
+use snn_nav_config::Configs;
+use snn_nav_launcher::dds;
 use snn_nav_session::ScenarioSource;
 
 const HOUR_S: f64 = 3600.0;

@@ -17,7 +17,8 @@ use anyhow::{Context as _, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use ros2_client::NodeOptions;
 use snn_nav_brain::Phase;
-use snn_nav_brain_node::{BrainHandle, BrainNode, BrainTimeMode};
+use snn_nav_brain_node::{BrainHandle, BrainNode};
+use snn_nav_config::{BrainTimeMode, Configs, TimeMode};
 use snn_nav_experiment::{EpisodeRecord, ExperimentResult, GroupMeans, PhaseResult, WeightSample};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
@@ -26,11 +27,11 @@ use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{DdsScope, RosNode, dds, qos};
 use snn_nav_session::ScenarioSource;
-use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode, TimeMode};
-use snn_nav_world::Outcome;
+use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode};
+use snn_nav_wire::episode::outcome_of_code;
+use snn_nav_wire::odometry::planar_pose;
+use snn_nav_wire::time::stamp_ns as stamp;
 use tokio::sync::mpsc;
-
-use crate::configs::Configs;
 
 /// Default DDS domain of the launcher when `ROS_DOMAIN_ID` is unset: its
 /// own, away from ROS 2's default 0.
@@ -49,10 +50,6 @@ enum Msg {
     Odom(u64, [f32; 3]),
     Weights(GroupWeights),
     Bad(String),
-}
-
-fn stamp(h: &snn_nav_msgs::std_msgs::Header) -> u64 {
-    h.stamp.sec.max(0) as u64 * 1_000_000_000 + u64::from(h.stamp.nanosec)
 }
 
 /// The running nodes and the launcher's own participant.
@@ -108,11 +105,11 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
     sim_p.time_mode = TimeMode::Lockstep;
     sim_p.episodes.autostart = false;
     let mut brain_p = c.brain.clone();
-    brain_p.time_mode = BrainTimeMode::Lockstep;
-    brain_p.phase = Phase::Train;
-    brain_p.seed = c.launcher.seed;
-    brain_p.record_raster_seconds = c.launcher.protocol.record.raster_seconds;
-    brain_p.group_weights_period = c.launcher.protocol.record.weights_every;
+    brain_p.node.time_mode = BrainTimeMode::Lockstep;
+    brain_p.node.phase = Phase::Train;
+    brain_p.node.seed = c.launcher.seed;
+    brain_p.node.record_raster_seconds = c.launcher.protocol.record.raster_seconds;
+    brain_p.node.group_weights_period = c.launcher.protocol.record.weights_every;
 
     let sim_ctx = dds::context(domain, scope)?;
     let brain_ctx = dds::context(domain, scope)?;
@@ -127,14 +124,7 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
     spawn_reader(events, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Event));
     let odom = me.subscription::<Odometry>("odom", Odometry::type_name(), qos::sensor_data())?;
     spawn_reader(odom, tx.clone(), |r: Result<Odometry, String>| match r {
-        Ok(o) => {
-            let p = &o.pose.pose;
-            let yaw = 2.0 * p.orientation.z.atan2(p.orientation.w);
-            Msg::Odom(
-                stamp(&o.header),
-                [p.position.x as f32, p.position.y as f32, yaw as f32],
-            )
-        }
+        Ok(o) => Msg::Odom(stamp(&o.header), planar_pose(&o)),
         Err(e) => Msg::Bad(e),
     });
     let weights = me.subscription::<GroupWeights>(
@@ -363,12 +353,7 @@ impl Running {
                 open = Some((t, e.episode));
                 continue;
             }
-            let outcome = match e.event {
-                EpisodeEvent::REACHED => Some(Outcome::Reached),
-                EpisodeEvent::COLLIDED => Some(Outcome::Collided),
-                EpisodeEvent::TIMED_OUT => Some(Outcome::TimedOut),
-                _ => None,
-            };
+            let outcome = outcome_of_code(e.event);
             let start = open.take().map_or(t, |(s, _)| s);
             episodes.push((
                 start,

@@ -14,4 +14,4 @@
 pub mod node;
 pub mod process;
 
-pub use node::{RewardNode, RewardNodeError, RewardParams};
+pub use node::{RewardNode, RewardNodeError};

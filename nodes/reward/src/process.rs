@@ -3,13 +3,20 @@
 
 use snn_nav_ros::process::NodeProcess;
 
-use crate::{RewardNode, RewardParams};
+use snn_nav_config::RewardParams;
+
+use crate::RewardNode;
 
 /// Runs the node with command-line `args` (without the program name) until
 /// SIGINT or SIGTERM.
 pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
     let p = NodeProcess::from_args("snn-nav-reward", "reward", args)?;
-    let params = RewardParams::load(&p.namespace, &p.name, &p.ros.params_files, &p.ros.params)?;
+    let params = snn_nav_config::load::<RewardParams>(
+        &p.namespace,
+        &p.name,
+        &p.ros.params_files,
+        &p.ros.params,
+    )?;
     NodeProcess::runtime()?.block_on(async move {
         let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
         let node = RewardNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;

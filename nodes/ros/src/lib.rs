@@ -12,7 +12,6 @@
 //!   their ROS names, resolved and remapped.
 
 pub mod args;
-pub mod assemble;
 pub mod dds;
 pub mod logging;
 pub mod names;

@@ -21,6 +21,19 @@ pub enum NameError {
     },
 }
 
+/// The fully qualified name of node `name` in namespace `ns`: `/brain`,
+/// `/robot1/brain` (never `//brain`).
+pub fn fully_qualified(ns: &str, name: &str) -> String {
+    let ns = ns.trim_end_matches('/');
+    if ns.is_empty() {
+        format!("/{name}")
+    } else if ns.starts_with('/') {
+        format!("{ns}/{name}")
+    } else {
+        format!("/{ns}/{name}")
+    }
+}
+
 fn invalid(name: &str, why: &'static str) -> NameError {
     NameError::Invalid {
         name: name.to_owned(),
@@ -175,6 +188,13 @@ mod tests {
             resolve("ultrasonic/left", "/a/b", "sim").unwrap(),
             "/a/b/ultrasonic/left"
         );
+    }
+
+    #[test]
+    fn fully_qualified_names() {
+        assert_eq!(fully_qualified("/", "brain"), "/brain");
+        assert_eq!(fully_qualified("/robot1", "brain"), "/robot1/brain");
+        assert_eq!(fully_qualified("/robot1/", "brain"), "/robot1/brain");
     }
 
     #[test]

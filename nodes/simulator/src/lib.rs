@@ -4,14 +4,12 @@
 //! A thin adapter: the world and the episode sequence are the pure
 //! `snn-nav-world` and `snn-nav-session` crates; this crate only turns
 //! frames into topics and topics into commands. See [`node`] for the topic
-//! table and [`params`] for the parameters (`config/simulator.yaml`).
+//! table; its parameters (`config/simulator.yaml`) are
+//! `snn_nav_config::SimulatorParams`.
 
-pub mod convert;
 pub mod node;
-pub mod params;
 pub mod process;
 
 pub use node::{
     Control, SimulatorError, SimulatorHandle, SimulatorNode, SimulatorStatus, SimulatorSummary,
 };
-pub use params::{SimulatorParams, TimeMode};

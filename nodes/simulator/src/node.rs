@@ -31,12 +31,13 @@ use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
+use snn_nav_wire::commands::{self, BadCommand};
+use snn_nav_wire::{episode, odometry, reward, sensors};
 use snn_nav_world::{LEFT, RIGHT, ScenarioSet};
 use tokio::sync::mpsc;
 use tracing::{info, warn};
 
-use crate::convert::{self, BadCommand};
-use crate::params::{CmdVelType, SimulatorParams, TimeMode};
+use snn_nav_config::{CmdVelType, SimulatorParams, TimeMode};
 
 /// Why the node stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -218,7 +219,7 @@ impl SimulatorNode {
                 let sub =
                     node.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())?;
                 spawn_reader(sub, tx.clone(), |r| {
-                    decode_command("cmd_vel", r, |t: Twist| convert::twist_command(&t))
+                    decode_command("cmd_vel", r, |t: Twist| commands::twist_command(&t))
                 });
             }
             CmdVelType::TwistStamped => {
@@ -229,7 +230,7 @@ impl SimulatorNode {
                 )?;
                 spawn_reader(sub, tx.clone(), |r| {
                     decode_command("cmd_vel", r, |t: TwistStamped| {
-                        convert::twist_command(&t.twist)
+                        commands::twist_command(&t.twist)
                     })
                 });
             }
@@ -241,7 +242,7 @@ impl SimulatorNode {
         )?;
         spawn_reader(sub, tx, |r| {
             decode_command("wheel_commands", r, |a: Float64MultiArray| {
-                convert::wheels_command(&a)
+                commands::wheels_command(&a)
             })
         });
 
@@ -368,14 +369,15 @@ impl SimulatorNode {
         let w = &p.world;
         let ns = f.time_ns;
         if p.publish_clock {
-            self.pubs.clock.send("/clock", convert::clock(ns))?;
+            self.pubs.clock.send("/clock", odometry::clock(ns))?;
         }
         self.pubs
             .odom
-            .send("odom", convert::odometry(f, &p.frames))?;
-        self.pubs
-            .reward
-            .send("reward", convert::reward(f, &p.frames.base))?;
+            .send("odom", odometry::odometry(f, &p.frames))?;
+        self.pubs.reward.send(
+            "reward",
+            reward::reward_message(ns, &p.frames.base, &f.reward),
+        )?;
         let us_frames = [&p.frames.ultrasonic_left, &p.frames.ultrasonic_right];
         let colour_frames = [&p.frames.colour_left, &p.frames.colour_right];
         for side in [LEFT, RIGHT] {
@@ -383,7 +385,7 @@ impl SimulatorNode {
             if !f.lost[side] {
                 self.pubs.us[side].send(
                     "ultrasonic",
-                    convert::range(
+                    sensors::range_message(
                         ns,
                         us_frames[side],
                         &f.readings.ultrasonic[side],
@@ -394,7 +396,7 @@ impl SimulatorNode {
             if !f.lost[2 + side] {
                 self.pubs.colour[side].send(
                     "colour",
-                    convert::colour(
+                    sensors::colour_message(
                         ns,
                         colour_frames[side],
                         &f.readings.colour[side],
@@ -430,7 +432,7 @@ impl SimulatorNode {
                 "episode ended"
             );
         }
-        if let Some(m) = convert::episode_event(e, ns, &self.phase, &self.params.frames.odom) {
+        if let Some(m) = episode::episode_event(e, ns, &self.phase, &self.params.frames.odom) {
             self.pubs.episode.send("episode", m)?;
         }
         Ok(())

@@ -2,10 +2,10 @@
 //! protocol (300 s of training, 2 testing episodes) with sensor faults on.
 
 use snn_nav_brain::BrainConfig;
+use snn_nav_config::{ParamFile, shipped};
 use snn_nav_experiment::{
     BrainController, Protocol, RecordProtocol, Setup, TestProtocol, TrainProtocol,
 };
-use snn_nav_params::{ParamFile, shipped};
 use snn_nav_session::{FaultConfig, SessionConfig};
 
 /// The shipped world, reward and brain with the short protocol.

@@ -1,9 +1,13 @@
 //! The results table, JSON and CSV.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
+use anyhow::Context as _;
+use snn_nav_config::Configs;
+use snn_nav_experiment::baselines::run_baselines;
 use snn_nav_experiment::{ExperimentResult, Rates};
+use snn_nav_figures::FigureOutcome;
 
 /// One results row.
 pub fn row(out: &mut dyn Write, phase: &str, name: &str, r: &Rates) -> std::io::Result<()> {
@@ -31,7 +35,7 @@ pub fn header(out: &mut dyn Write) -> std::io::Result<()> {
 /// Says how long episodes may last in each phase (the `timeout%` column's
 /// limit): `world.episode.timeout` in training, `protocol.test.timeout`
 /// (or the world's) in testing.
-pub fn episode_limits(out: &mut dyn Write, c: &crate::Configs) -> std::io::Result<()> {
+pub fn episode_limits(out: &mut dyn Write, c: &Configs) -> std::io::Result<()> {
     let world = c.sim.world.episode.timeout;
     writeln!(
         out,
@@ -82,5 +86,72 @@ pub fn write_results(
     let bytes = serde_json::to_vec_pretty(json)?;
     snn_nav_persist::write_atomic(&dir.join("results.json"), &bytes)?;
     snn_nav_persist::write_atomic(&dir.join("episodes.csv"), episodes_csv(results).as_bytes())?;
+    Ok(())
+}
+
+/// What [`finish`] writes after the main experiment.
+#[derive(Debug, Clone)]
+pub struct Outputs {
+    /// Where results and figures go.
+    pub dir: PathBuf,
+    /// Run the baselines in-process on the same scenarios.
+    pub baselines: bool,
+    /// Draw the figures.
+    pub figures: bool,
+}
+
+/// After the main experiment: the baselines on the same scenarios (their
+/// rows printed), `results.json` and `episodes.csv`, and the figures, each
+/// announced on `out`.
+pub fn finish(
+    out: &mut dyn Write,
+    c: &Configs,
+    result: ExperimentResult,
+    wall_seconds: f64,
+    outputs: &Outputs,
+) -> anyhow::Result<()> {
+    let mut all = vec![result];
+    if outputs.baselines {
+        writeln!(out, "baselines, in-process on the same scenarios:")?;
+        let b = run_baselines(
+            &c.setup(),
+            &c.brain.brain,
+            &c.launcher.baselines,
+            c.launcher.seed,
+        )?;
+        for r in &b {
+            if !r.train.episodes.is_empty() {
+                row(out, "train", &r.controller, &r.train.rates())?;
+            }
+            row(out, "test", &r.controller, &r.test.rates())?;
+        }
+        all.extend(b);
+    }
+    let dir = &outputs.dir;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let json = serde_json::json!({
+        "seed": c.launcher.seed,
+        "obstacles": c.launcher.obstacles,
+        "protocol": c.launcher.protocol,
+        "wall_seconds": wall_seconds,
+        "results": &all,
+    });
+    write_results(dir, &json, &all)?;
+    writeln!(out, "results: {}", dir.join("results.json").display())?;
+    if outputs.figures {
+        let fig_dir = dir.join("figures");
+        let outcomes = snn_nav_figures::write_figures(&all[0], &c.sim.world, &fig_dir)?;
+        let written = snn_nav_figures::written_paths(&outcomes).len() / 2;
+        writeln!(
+            out,
+            "figures: {} ({written} figures, PNG and SVG)",
+            fig_dir.display()
+        )?;
+        for o in &outcomes {
+            if let FigureOutcome::Skipped { name, reason } = o {
+                writeln!(out, "  skipped {name}: {reason}")?;
+            }
+        }
+    }
     Ok(())
 }

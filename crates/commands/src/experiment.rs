@@ -22,7 +22,9 @@ use snn_nav_experiment::checkpoint::{
 use snn_nav_experiment::{BrainController, ExperimentError};
 use snn_nav_persist::CheckpointStore;
 
-use snn_nav_launcher::{Configs, report};
+use snn_nav_config::Configs;
+
+use crate::report;
 
 /// Options of `snn-nav experiment`.
 #[derive(Debug, Args)]
@@ -89,7 +91,7 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let setup = c.setup();
     let t0 = std::time::Instant::now();
     let mut brain = BrainController::new(
-        c.brain.brain_config(),
+        c.brain.brain.clone(),
         c.launcher.seed,
         c.launcher.protocol.record.raster_seconds,
     )?;

@@ -11,7 +11,9 @@ use snn_nav_experiment::baselines::run_baselines;
 use snn_nav_experiment::stats::MeanCi;
 use snn_nav_experiment::{BrainController, ExperimentResult, Rates, run_experiment};
 
-use snn_nav_launcher::{Configs, report};
+use snn_nav_config::Configs;
+
+use crate::report;
 
 /// Options of `snn-nav sweep`.
 #[derive(Debug, Args)]
@@ -102,7 +104,7 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         let c = seeded(&base, k);
         let setup = c.setup();
         let mut brain = BrainController::new(
-            c.brain.brain_config(),
+            c.brain.brain.clone(),
             c.launcher.seed,
             c.launcher.protocol.record.raster_seconds,
         )?;
@@ -110,7 +112,7 @@ pub fn run(args: &SweepArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         if args.baselines {
             all.extend(run_baselines(
                 &setup,
-                &c.brain.brain_config(),
+                &c.brain.brain,
                 &c.launcher.baselines,
                 c.launcher.seed,
             )?);

@@ -1,10 +1,17 @@
-//! The simulator node's parameters (`config/simulator.yaml`).
+//! The simulator node's parameters (`config/simulator.yaml`): the node's
+//! own settings, and the pure libraries' configs embedded as tables:
+//! `world` ([`WorldConfig`]), `reward` ([`RewardConfig`]), `faults`
+//! ([`FaultConfig`]).
 
 use serde::Deserialize;
-use snn_nav_params::{ParamError, ParamFile, Params};
 use snn_nav_reward::RewardConfig;
 use snn_nav_session::{FaultConfig, SessionConfig};
 use snn_nav_world::WorldConfig;
+
+use crate::error::{ConfigError, positive};
+use crate::file::Params;
+use crate::load::NodeParams;
+use crate::shipped;
 
 /// How simulated time relates to the wall clock.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -96,79 +103,34 @@ pub struct SimulatorParams {
     pub world: WorldConfig,
 }
 
-/// Why the parameters are unusable.
-#[derive(Debug, thiserror::Error)]
-pub enum ParamsError {
-    /// Reading or typing them failed.
-    #[error(transparent)]
-    Param(#[from] ParamError),
-    /// A value is out of range.
-    #[error("parameter `{name}`: {message}")]
-    Invalid {
-        /// The parameter.
-        name: &'static str,
-        /// What is wrong.
-        message: String,
-    },
+impl NodeParams for SimulatorParams {
+    const NODE: &'static str = "simulator";
+    const SHIPPED: &'static str = shipped::SIMULATOR;
+    const SHIPPED_PATH: &'static str = "config/simulator.yaml";
+
+    fn from_params(p: &Params) -> Result<Self, ConfigError> {
+        Ok(p.deserialize()?)
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("realtime_factor", self.realtime_factor)?;
+        positive("control_period", self.control_period)?;
+        positive("watchdog_timeout", self.watchdog_timeout)?;
+        positive("lockstep_resend", self.lockstep_resend)?;
+        self.world
+            .validate()
+            .map_err(|e| ConfigError::library("world", e))?;
+        self.reward
+            .validate()
+            .map_err(|e| ConfigError::library("reward", e))?;
+        self.faults
+            .validate()
+            .map_err(|e| ConfigError::library("faults", e))?;
+        Ok(())
+    }
 }
 
 impl SimulatorParams {
-    /// The shipped defaults (`config/simulator.yaml`).
-    pub fn shipped() -> Result<Params, ParamError> {
-        ParamFile::parse(snn_nav_params::shipped::SIMULATOR, "config/simulator.yaml")?
-            .node_params("/", "simulator")
-    }
-
-    /// Reads the node's parameters: the shipped defaults, then each file,
-    /// then each `name:=value` override.
-    pub fn load(
-        namespace: &str,
-        node: &str,
-        files: &[String],
-        overrides: &[String],
-    ) -> Result<Self, ParamsError> {
-        let shipped =
-            ParamFile::parse(snn_nav_params::shipped::SIMULATOR, "config/simulator.yaml")?;
-        let mut params = shipped.node_params("/", "simulator")?;
-        for f in files {
-            let file = ParamFile::read(std::path::Path::new(f))?;
-            params.merge(file.node_params(namespace, node)?);
-        }
-        for o in overrides {
-            params.apply_override(o)?;
-        }
-        let p: Self = params.deserialize()?;
-        p.validate()?;
-        Ok(p)
-    }
-
-    /// Checks ranges the types cannot express.
-    pub fn validate(&self) -> Result<(), ParamsError> {
-        let pos = |name: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(ParamsError::Invalid {
-                    name,
-                    message: format!("must be finite and > 0, got {v}"),
-                })
-            }
-        };
-        pos("realtime_factor", self.realtime_factor)?;
-        pos("control_period", self.control_period)?;
-        pos("watchdog_timeout", self.watchdog_timeout)?;
-        pos("lockstep_resend", self.lockstep_resend)?;
-        self.world.validate().map_err(|e| ParamsError::Invalid {
-            name: "world",
-            message: e.to_string(),
-        })?;
-        self.reward.validate().map_err(|e| ParamsError::Invalid {
-            name: "reward",
-            message: e.to_string(),
-        })?;
-        Ok(())
-    }
-
     /// The session part.
     pub fn session(&self) -> SessionConfig {
         SessionConfig {

@@ -125,6 +125,15 @@ impl ParamFile {
         Self::parse(&text, &path.display().to_string())
     }
 
+    /// Whether a key of this file applies to the node `namespace`/`base`.
+    pub fn has_node(&self, namespace: &str, base: &str) -> bool {
+        let fqn = fully_qualified(namespace, base);
+        self.root
+            .keys()
+            .filter_map(Value::as_str)
+            .any(|k| k == "/**" || k == format!("/**/{base}") || k == base || k == fqn)
+    }
+
     /// Where this file came from.
     pub fn source_name(&self) -> &str {
         &self.source_name
@@ -328,6 +337,24 @@ impl Params {
         .deserialize()
     }
 
+    /// Deserialises every top-level parameter except `keys` into `T`: a
+    /// node's own settings, with the part that a library config takes
+    /// (see [`Self::deserialize_keys`]) left out. A key of neither part is
+    /// thereby unknown to `T`, and `deny_unknown_fields` names it.
+    pub fn deserialize_except<T: DeserializeOwned>(&self, keys: &[&str]) -> Result<T, ParamError> {
+        let tree = self
+            .tree
+            .iter()
+            .filter(|(k, _)| !k.as_str().is_some_and(|k| keys.contains(&k)))
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        Params {
+            source_name: self.source_name.clone(),
+            tree,
+        }
+        .deserialize()
+    }
+
     /// Deserialises the sub-table at `path` (e.g. `["world"]`) into `T`.
     pub fn deserialize_at<T: DeserializeOwned>(&self, path: &[&str]) -> Result<T, ParamError> {
         let mut value = Value::Mapping(self.tree.clone());
@@ -413,19 +440,6 @@ fn kind_of(v: &Value) -> &'static str {
         Value::Mapping(_) => "a table",
         Value::Tagged(_) => "a tagged value",
     }
-}
-
-/// The parameter files shipped in `config/`, compiled in so that every
-/// binary and test has the same defaults as the files a user edits.
-pub mod shipped {
-    /// `config/simulator.yaml`.
-    pub const SIMULATOR: &str = include_str!("../../../config/simulator.yaml");
-    /// `config/brain.yaml`.
-    pub const BRAIN: &str = include_str!("../../../config/brain.yaml");
-    /// `config/reward.yaml`.
-    pub const REWARD: &str = include_str!("../../../config/reward.yaml");
-    /// `config/experiment.yaml`.
-    pub const EXPERIMENT: &str = include_str!("../../../config/experiment.yaml");
 }
 
 #[cfg(test)]

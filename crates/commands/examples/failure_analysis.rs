@@ -18,14 +18,14 @@
 //! experiment; training keeps the world's `episode.timeout`).
 //!
 //! ```sh
-//! cargo run --release -p snn-nav-launcher --example failure_analysis -- \
+//! cargo run --release -p snn-nav-commands --example failure_analysis -- \
 //!     [--oracle all|memory:S|clear:M] [--trace] [NODE:NAME:=VALUE ...]
 //! ```
 //! `--trace` prints the robot's state every 0.5 s of each failed episode.
 use anyhow::{Context, bail};
 use snn_nav_brain::{ColourSample, Phase};
+use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, Controller, action_command, frame_input, frame_reward};
-use snn_nav_launcher::configs::Configs;
 use snn_nav_session::{Event, Frame, ScenarioSource, Session};
 use snn_nav_world::{Outcome, WorldConfig};
 
@@ -96,7 +96,7 @@ fn main() -> anyhow::Result<()> {
     let c = Configs::load(&[], &overrides)?;
     let setup = c.setup();
     let p = &setup.protocol;
-    let brain_cfg = c.brain.brain_config();
+    let brain_cfg = c.brain.brain.clone();
     let target_colour = brain_cfg.encoding.target.clone();
     let is_target = |s: &ColourSample| snn_nav_brain::is_target(s, &target_colour);
 

@@ -4,12 +4,11 @@
 use std::io::{Read, Write};
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::Args;
+use snn_nav_config::Configs;
 use snn_nav_experiment::ExperimentResult;
 use snn_nav_figures::{FigureOutcome, write_figures};
-use snn_nav_params::{ParamFile, shipped};
-use snn_nav_simulator_node::SimulatorParams;
 use snn_nav_world::WorldConfig;
 
 /// Options of `snn-nav figures`.
@@ -28,55 +27,17 @@ pub struct FiguresArgs {
     #[arg(long = "params-file")]
     pub params_files: Vec<String>,
     /// The overrides the experiment ran with, `NODE:NAME:=VALUE` (the
-    /// simulator's and launcher's apply; the brain's are accepted and
-    /// ignored).
+    /// simulator's and launcher's matter; the brain's are checked like
+    /// the rest).
     #[arg(short = 'p', long = "param")]
     pub params: Vec<String>,
 }
 
 /// The world the experiment ran in: the simulator's `world` with the
 /// launcher's obstacle count, from the shipped files, then `files`, then
-/// `overrides` (as `snn-nav experiment` loads them, without the brain's
-/// parameters, which the figures do not need).
+/// `overrides`, loaded as `snn-nav experiment` loads them.
 pub fn load_world(files: &[String], overrides: &[String]) -> anyhow::Result<WorldConfig> {
-    let (mut sim_o, mut launcher_o) = (Vec::new(), Vec::new());
-    for o in overrides {
-        match o.split_once(':').filter(|(_, r)| r.contains(":=")) {
-            Some(("simulator", rest)) => sim_o.push(rest.to_owned()),
-            Some(("launcher", rest)) => launcher_o.push(rest.to_owned()),
-            Some(("brain", _)) => {}
-            _ => bail!(
-                "override {o:?}: expected NODE:NAME:=VALUE with NODE one of simulator, brain, launcher"
-            ),
-        }
-    }
-    let mut sim_files = Vec::new();
-    let mut launcher_files = Vec::new();
-    for f in files {
-        let file = ParamFile::read(std::path::Path::new(f))?;
-        if file.node_params("/", "simulator").is_ok() {
-            sim_files.push(f.clone());
-        }
-        if let Ok(p) = file.node_params("/", "launcher") {
-            launcher_files.push(p);
-        }
-    }
-    let mut world = SimulatorParams::load("/", "simulator", &sim_files, &sim_o)?.world;
-    let mut launcher = ParamFile::parse(shipped::EXPERIMENT, "config/experiment.yaml")?
-        .node_params("/", "launcher")?;
-    for p in launcher_files {
-        launcher.merge(p);
-    }
-    for o in &launcher_o {
-        launcher.apply_override(o)?;
-    }
-    world.obstacles.count = launcher
-        .deserialize_at(&["obstacles"])
-        .context("launcher parameter obstacles")?;
-    world
-        .validate()
-        .context("world with the launcher's obstacle count")?;
-    Ok(world)
+    Ok(Configs::load(files, overrides)?.sim.world)
 }
 
 /// Runs the command: prints each file written, and each figure skipped

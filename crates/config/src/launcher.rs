@@ -1,0 +1,184 @@
+//! The launcher's parameters (`config/experiment.yaml`) and [`Configs`],
+//! every node's parameters for one experiment: `snn-nav run` over DDS,
+//! `snn-nav experiment` and `snn-nav sweep` in-process.
+
+use serde::Deserialize;
+use snn_nav_experiment::baselines::BaselinesConfig;
+use snn_nav_experiment::{Protocol, Setup};
+
+use crate::brain::BrainParams;
+use crate::error::{ConfigError, non_negative};
+use crate::file::{ParamFile, Params};
+use crate::load::{self, NodeParams};
+use crate::shipped;
+use crate::simulator::SimulatorParams;
+
+/// The launcher's own parameters.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LauncherParams {
+    /// The experiment protocol.
+    pub protocol: Protocol,
+    /// Seed of the brain.
+    pub seed: u64,
+    /// Obstacles per scenario (overrides `world.obstacles.count`).
+    pub obstacles: u32,
+    /// The baselines.
+    pub baselines: BaselinesConfig,
+    /// Training checkpoints of `snn-nav experiment`.
+    pub checkpoint: ExperimentCheckpointParams,
+    /// How `snn-nav run` runs the nodes over DDS.
+    pub dds: DdsRunParams,
+}
+
+/// How `snn-nav run` runs the two nodes over DDS (`launcher.dds`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DdsRunParams {
+    /// Run every thread of the lockstep experiment on one CPU: the chain
+    /// of hand-offs is serial, and cross-core wake-ups cost more than they
+    /// give.
+    pub single_core: bool,
+}
+
+/// When `snn-nav experiment --checkpoint-dir` writes training checkpoints
+/// (`launcher.checkpoint`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentCheckpointParams {
+    /// Training episodes between checkpoints (0: off).
+    pub every_episodes: u32,
+    /// Simulated training seconds between checkpoints (0: off).
+    pub every_sim_seconds: f64,
+    /// Newest checkpoints kept (at least 2).
+    pub keep: usize,
+}
+
+impl NodeParams for LauncherParams {
+    const NODE: &'static str = "launcher";
+    const SHIPPED: &'static str = shipped::EXPERIMENT;
+    const SHIPPED_PATH: &'static str = "config/experiment.yaml";
+
+    fn from_params(p: &Params) -> Result<Self, ConfigError> {
+        Ok(p.deserialize()?)
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        self.protocol
+            .validate()
+            .map_err(|e| ConfigError::library("protocol", e))?;
+        self.baselines
+            .qlearning
+            .validate()
+            .map_err(|e| ConfigError::library("baselines.qlearning", e))?;
+        non_negative(
+            "checkpoint.every_sim_seconds",
+            self.checkpoint.every_sim_seconds,
+        )
+    }
+}
+
+/// All parameters of one experiment: the simulator's, the brain's and the
+/// launcher's.
+#[derive(Debug, Clone)]
+pub struct Configs {
+    /// The simulator node's.
+    pub sim: SimulatorParams,
+    /// The brain node's.
+    pub brain: BrainParams,
+    /// The launcher's.
+    pub launcher: LauncherParams,
+}
+
+/// The nodes whose parameters an experiment takes, in the order of
+/// `NODE:NAME:=VALUE` overrides.
+const NODES: [&str; 3] = ["simulator", "brain", "launcher"];
+
+/// Splits `NODE:NAME:=VALUE` overrides by node.
+fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 3], ConfigError> {
+    let mut out: [Vec<String>; 3] = Default::default();
+    for o in overrides {
+        let bad = |message: String| ConfigError::invalid(o.clone(), message);
+        let Some((node, rest)) = o.split_once(':').filter(|(_, r)| r.contains(":=")) else {
+            return Err(bad(format!(
+                "expected NODE:NAME:=VALUE with NODE one of {}",
+                NODES.join(", ")
+            )));
+        };
+        let Some(i) = NODES.iter().position(|n| *n == node) else {
+            return Err(bad(format!(
+                "unknown node {node:?} (one of {})",
+                NODES.join(", ")
+            )));
+        };
+        out[i].push(rest.to_owned());
+    }
+    Ok(out)
+}
+
+impl Configs {
+    /// Shipped defaults, then `files` (each holds sections for any of the
+    /// three nodes, and at least one), then `NODE:NAME:=VALUE` overrides.
+    pub fn load(files: &[String], overrides: &[String]) -> Result<Self, ConfigError> {
+        let [sim_o, brain_o, launcher_o] = split_overrides(overrides)?;
+        let files = load::read_files(files)?;
+        if let Some(f) = files
+            .iter()
+            .find(|f| !NODES.iter().any(|n| f.has_node("/", n)))
+        {
+            return Err(ConfigError::invalid(
+                f.source_name(),
+                format!(
+                    "holds no section for any of {} (expected a key such as `brain:` holding `ros__parameters:`)",
+                    NODES.join(", ")
+                ),
+            ));
+        }
+        let with = |node: &str| -> Vec<ParamFile> {
+            files
+                .iter()
+                .filter(|f| f.has_node("/", node))
+                .cloned()
+                .collect()
+        };
+        let sim: SimulatorParams = load::typed(&load::tree::<SimulatorParams>(
+            "/",
+            "simulator",
+            &with("simulator"),
+            &sim_o,
+        )?)?;
+        let brain: BrainParams = load::typed(&load::tree::<BrainParams>(
+            "/",
+            "brain",
+            &with("brain"),
+            &brain_o,
+        )?)?;
+        let launcher: LauncherParams = load::typed(&load::tree::<LauncherParams>(
+            "/",
+            "launcher",
+            &with("launcher"),
+            &launcher_o,
+        )?)?;
+        let mut c = Self {
+            sim,
+            brain,
+            launcher,
+        };
+        c.sim.world.obstacles.count = c.launcher.obstacles;
+        c.sim
+            .world
+            .validate()
+            .map_err(|e| ConfigError::library("world (with launcher.obstacles)", e))?;
+        Ok(c)
+    }
+
+    /// The in-process experiment's setup.
+    pub fn setup(&self) -> Setup {
+        Setup {
+            world: self.sim.world.clone(),
+            reward: self.sim.reward.clone(),
+            session: self.sim.session(),
+            protocol: self.launcher.protocol.clone(),
+        }
+    }
+}

@@ -1,0 +1,33 @@
+//! The configuration floor of snn-nav: every node's parameters, from ROS 2
+//! parameter files and `--ros-args` overrides, with errors that name the
+//! culprit. Pure: no DDS, no threads; the nodes, the launcher and the
+//! in-process commands all load their parameters through it.
+//!
+//! | module | holds |
+//! |---|---|
+//! | [`file`] | the ROS 2 parameter-file format: node sections, wildcards, dotted keys, `name:=value` overrides, typed deserialisation |
+//! | [`load`] | the one layered loader: shipped defaults, then files, then overrides ([`NodeParams`]) |
+//! | [`shipped`] | the shipped `config/*.yaml`, compiled in |
+//! | [`brain`], [`simulator`], [`reward`], [`launcher`] | each node's parameter types, embedding the pure libraries' configs |
+//!
+//! Library configs are embedded, not mirrored: the brain node's parameters
+//! hold a [`snn_nav_brain::BrainConfig`], the simulator's a
+//! [`snn_nav_world::WorldConfig`], as the tables of the same names in the
+//! files.
+
+pub mod brain;
+pub mod error;
+pub mod file;
+pub mod launcher;
+pub mod load;
+pub mod reward;
+pub mod shipped;
+pub mod simulator;
+
+pub use brain::{BrainNodeParams, BrainParams, BrainTimeMode, CheckpointParams};
+pub use error::ConfigError;
+pub use file::{ParamError, ParamFile, Params, ROS_PARAMETERS};
+pub use launcher::{Configs, DdsRunParams, ExperimentCheckpointParams, LauncherParams};
+pub use load::{NodeParams, load};
+pub use reward::{RewardParams, RewardTimeMode};
+pub use simulator::{CmdVelType, EpisodeParams, Frames, SimulatorParams, TimeMode};

@@ -1,0 +1,77 @@
+//! The one layered loader of every node and command: the node's section of
+//! its shipped file (`config/*.yaml`), then each parameter file given at run
+//! time, then each `name:=value` override, deserialised and validated.
+
+use std::path::Path;
+
+use crate::error::ConfigError;
+use crate::file::{ParamFile, Params};
+
+/// A node's parameter set: its typed parameters, where their defaults come
+/// from, and how they are checked.
+pub trait NodeParams: Sized {
+    /// The node's default name, also the key of its section in the shipped
+    /// file (`brain:` in `config/brain.yaml`).
+    const NODE: &'static str;
+    /// The text of the shipped parameter file (see [`crate::shipped`]).
+    const SHIPPED: &'static str;
+    /// Where the shipped file lives in the repository, for messages.
+    const SHIPPED_PATH: &'static str;
+
+    /// The typed parameters of a merged tree (unknown and mistyped
+    /// parameters are errors naming them).
+    fn from_params(p: &Params) -> Result<Self, ConfigError>;
+
+    /// Checks what the types cannot express: ranges, cross-field rules.
+    fn validate(&self) -> Result<(), ConfigError>;
+}
+
+/// The shipped defaults of `N`'s node, as a tree.
+pub fn shipped<N: NodeParams>() -> Result<Params, ConfigError> {
+    Ok(ParamFile::parse(N::SHIPPED, N::SHIPPED_PATH)?.node_params("/", N::NODE)?)
+}
+
+/// Reads each of `paths` as a parameter file.
+pub fn read_files(paths: &[String]) -> Result<Vec<ParamFile>, ConfigError> {
+    paths
+        .iter()
+        .map(|p| ParamFile::read(Path::new(p)).map_err(ConfigError::from))
+        .collect()
+}
+
+/// The merged tree of node `namespace`/`name`: shipped defaults, then
+/// `files` in order, then `overrides` in order. Every file must hold a
+/// section for the node.
+pub fn tree<N: NodeParams>(
+    namespace: &str,
+    name: &str,
+    files: &[ParamFile],
+    overrides: &[String],
+) -> Result<Params, ConfigError> {
+    let mut params = shipped::<N>()?;
+    for f in files {
+        params.merge(f.node_params(namespace, name)?);
+    }
+    for o in overrides {
+        params.apply_override(o)?;
+    }
+    Ok(params)
+}
+
+/// Typed and validated parameters of a merged tree.
+pub fn typed<N: NodeParams>(tree: &Params) -> Result<N, ConfigError> {
+    let p = N::from_params(tree)?;
+    p.validate()?;
+    Ok(p)
+}
+
+/// [`tree`] then [`typed`], with files given by path: what a node process
+/// does with `--params-file` and `-p`.
+pub fn load<N: NodeParams>(
+    namespace: &str,
+    name: &str,
+    files: &[String],
+    overrides: &[String],
+) -> Result<N, ConfigError> {
+    typed(&tree::<N>(namespace, name, &read_files(files)?, overrides)?)
+}

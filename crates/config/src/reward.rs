@@ -1,0 +1,55 @@
+//! The reward node's parameters (`config/reward.yaml`): the node's own
+//! settings and the sensor-derived rule ([`SensorRewardConfig`]) embedded
+//! as the `rule` table.
+
+use serde::Deserialize;
+use snn_nav_reward::SensorRewardConfig;
+
+use crate::error::{ConfigError, positive};
+use crate::file::Params;
+use crate::load::NodeParams;
+use crate::shipped;
+
+/// How the reward node paces itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RewardTimeMode {
+    /// Judge each frame once its four readings (same stamp) are in.
+    Lockstep,
+    /// Judge the latest readings every control period.
+    Realtime,
+}
+
+/// Every parameter of the reward node.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RewardParams {
+    /// Lockstep or realtime.
+    pub time_mode: RewardTimeMode,
+    /// Realtime judging period (s).
+    pub control_period: f64,
+    /// Realtime: judge nothing while a sensor is silent this long (s).
+    pub sensor_timeout: f64,
+    /// Frame id of the published reward.
+    pub frame_id: String,
+    /// The rule.
+    pub rule: SensorRewardConfig,
+}
+
+impl NodeParams for RewardParams {
+    const NODE: &'static str = "reward";
+    const SHIPPED: &'static str = shipped::REWARD;
+    const SHIPPED_PATH: &'static str = "config/reward.yaml";
+
+    fn from_params(p: &Params) -> Result<Self, ConfigError> {
+        Ok(p.deserialize()?)
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("control_period", self.control_period)?;
+        positive("sensor_timeout", self.sensor_timeout)?;
+        self.rule
+            .validate()
+            .map_err(|e| ConfigError::invalid(format!("rule.{}", e.field), e.message))
+    }
+}
