@@ -8,6 +8,7 @@
 //! | [`file`] | the ROS 2 parameter-file format: node sections, wildcards, dotted keys, `name:=value` overrides, typed deserialisation |
 //! | [`load`] | the one layered loader: shipped defaults, then files, then overrides ([`NodeParams`]) |
 //! | [`shipped`] | the shipped `config/*.yaml`, compiled in |
+//! | [`decl`] | parameter declarations: name, type, unit, description, range, dynamic |
 //! | [`brain`], [`simulator`], [`reward`], [`launcher`] | each node's parameter types, embedding the pure libraries' configs |
 //!
 //! Library configs are embedded, not mirrored: the brain node's parameters
@@ -16,6 +17,7 @@
 //! files.
 
 pub mod brain;
+pub mod decl;
 pub mod error;
 pub mod file;
 pub mod launcher;
