@@ -1,7 +1,9 @@
 //! Test helpers shared by the integration tests (a dev-dependency only):
-//! child processes that are drained and killed at a deadline, and the
+//! child processes that are drained and killed at a deadline, the
 //! project's Python inspection tool (`scripts/ros2_inspect.py`, PyPI
-//! `cyclonedds`) run on loopback in a given domain.
+//! `cyclonedds`) and the eProsima Fast DDS test peer
+//! (`target/fastdds-peer/snn-nav-fastdds-peer`), both run on loopback in a
+//! given domain.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -40,6 +42,35 @@ pub fn inspect(domain: u16, args: &[&str]) -> Command {
         .env("ROS_DOMAIN_ID", domain.to_string())
         .env_remove("CYCLONEDDS_URI")
         .env("PYTHONUNBUFFERED", "1")
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    cmd
+}
+
+/// The Fast DDS test peer binary; panics with the fix when it is missing.
+pub fn fastdds_peer() -> PathBuf {
+    let peer = repo_root().join("target/fastdds-peer/snn-nav-fastdds-peer");
+    assert!(
+        peer.exists(),
+        "{} is missing: run scripts/setup-fastdds.sh first (it installs Debian's \
+         libfastrtps-dev when needed and builds the peer from tests/fastdds/; \
+         scripts/test.sh runs it), which the Fast DDS interop tests need",
+        peer.display()
+    );
+    peer
+}
+
+/// `snn-nav-fastdds-peer ARGS` in `domain` (always loopback only), output
+/// piped. Fast DDS settings from the environment that could widen the
+/// network (a discovery server, XML profiles) are removed.
+pub fn fastdds(domain: u16, args: &[&str]) -> Command {
+    let mut cmd = Command::new(fastdds_peer());
+    cmd.args(args)
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env_remove("ROS_DISCOVERY_SERVER")
+        .env_remove("FASTRTPS_DEFAULT_PROFILES_FILE")
+        .env_remove("FASTDDS_DEFAULT_PROFILES_FILE")
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
