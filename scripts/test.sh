@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The project's test command (README): formatting, lints, and every test.
-# Installs what the tests need first (the Python venv with PyPI's cyclonedds
-# for the interop tests), so it works on a fresh clone.
+# Installs what the tests need first (the Python venv with PyPI's cyclonedds,
+# and the Fast DDS test peer built against Debian's libfastrtps-dev, for the
+# interop tests), so it works on a fresh clone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-python.sh
+scripts/setup-fastdds.sh
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --locked
