@@ -98,13 +98,21 @@ inline std::string json_string(const std::string& s) {
 }
 
 // Non-finite floats as the strings "inf", "-inf", "nan" (what
-// scripts/ros2_inspect.py --json writes); finite ones with enough digits to
-// round-trip (9 for float, 17 for double).
+// scripts/ros2_inspect.py --json writes); finite ones with the fewest
+// digits that read back as the same value (at most 9 for a float, 17 for
+// a double): 0.1, not 0.10000000000000001.
 template <class F> std::string json_float(F f) {
     if (std::isnan(f)) return "\"nan\"";
     if (std::isinf(f)) return f > 0 ? "\"inf\"" : "\"-inf\"";
+    constexpr int max_digits = std::is_same_v<F, float> ? 9 : 17;
     char buf[40];
-    std::snprintf(buf, sizeof buf, "%.*g", std::is_same_v<F, float> ? 9 : 17, static_cast<double>(f));
+    for (int digits = 6; digits <= max_digits; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(f));
+        F back;
+        if constexpr (std::is_same_v<F, float>) back = std::strtof(buf, nullptr);
+        else back = std::strtod(buf, nullptr);
+        if (back == f) break;
+    }
     return buf;
 }
 
