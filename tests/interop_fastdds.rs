@@ -24,11 +24,12 @@ use common::{BLUE, RED, context, corridor_scenario, write_scenarios};
 use futures::StreamExt;
 use ros2_client::{NodeName, NodeOptions, ParameterValue, rosout};
 use serde_json::Value;
+use snn_nav_config::SimulatorParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_ros::qos;
 use snn_nav_session::{ScenarioSource, Session};
-use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode, SimulatorParams};
+use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode};
 use snn_nav_testkit::{Running, fastdds};
 use snn_nav_world::{Obstacle, Pose2, Scenario, ScenarioSet, Target};
 
@@ -143,7 +144,7 @@ fn realtime_params(dir: &std::path::Path, extra: &[&str]) -> SimulatorParams {
         "episodes.phase:=interop".into(),
     ];
     overrides.extend(extra.iter().map(|s| s.to_string()));
-    SimulatorParams::load("/", "simulator", &[], &overrides).unwrap()
+    snn_nav_config::load::<SimulatorParams>("/", "simulator", &[], &overrides).unwrap()
 }
 
 /// The latest odometry, as a ros2-client subscriber on `domain` sees it.
@@ -190,7 +191,7 @@ async fn fastdds_lists_and_decodes_the_simulator_started_after_it() {
         "episodes.phase:=interop".into(),
         "world.ultrasonic.max_range:=3.0".into(),
     ];
-    let p = SimulatorParams::load("/", "simulator", &[], &overrides).unwrap();
+    let p = snn_nav_config::load::<SimulatorParams>("/", "simulator", &[], &overrides).unwrap();
     let (mut expected, _) = Session::new(
         p.world.clone(),
         p.reward.clone(),
