@@ -10,6 +10,8 @@
 //! - [`qos`]: the QoS profiles of the interface contract.
 //! - [`node`]: a node handle that creates publishers and subscriptions by
 //!   their ROS names, resolved and remapped.
+//! - [`security`]: DDS Security with SROS2 enclaves (`ROS_SECURITY_*`),
+//!   still limited to the participant's scope.
 
 pub mod args;
 pub mod assemble;
@@ -21,6 +23,7 @@ pub mod process;
 pub mod publish;
 pub mod qos;
 pub mod reader;
+pub mod security;
 pub mod signals;
 pub mod throttle;
 
