@@ -420,12 +420,18 @@ fn load_cert(path: &Path) -> Result<X509, SecurityError> {
 /// `ca` and returns the signed content (with its `Content-Type` header).
 fn verify_signed(path: &Path, ca: &X509, ca_path: &Path) -> Result<Vec<u8>, SecurityError> {
     let data = read(path)?;
-    let (p7, content) = Pkcs7::from_smime(&data)
-        .map_err(|e| bad(path, format!("not an S/MIME signed document: {e}")))?;
+    const FORM: &str = "DDS Security (and rustdds) read multipart/signed S/MIME with a detached \
+                        signature, as `openssl smime -sign -text` writes by default";
+    let (p7, content) = Pkcs7::from_smime(&data).map_err(|e| {
+        bad(
+            path,
+            format!("not an S/MIME signed document (DER or PEM PKCS#7?): {FORM}; OpenSSL: {e}"),
+        )
+    })?;
     let content = content.ok_or_else(|| {
         bad(
             path,
-            "no detached content: rustdds reads multipart/signed S/MIME (openssl smime -sign -text), not DER or PEM PKCS#7",
+            format!("S/MIME without a detached signature (-nodetach?): {FORM}"),
         )
     })?;
     let mut store = X509StoreBuilder::new().map_err(|e| bad(path, e))?;
