@@ -748,3 +748,28 @@ fn limitation_rustdds_accepts_a_peer_whose_certificate_expired() {
         "rustdds refused a peer with an expired certificate: it now checks dates"
     );
 }
+
+/// The ROS 2 plumbing grants are enough for a node's spinner (parameter
+/// services `rq/<node>/*Request`, `rr/<node>/*Reply`, `ros_discovery_info`,
+/// `/clock`), and they are the enclave's own: a node named `brain` in the
+/// reward enclave cannot serve `brain`'s parameters.
+#[test]
+fn plumbing_grants_cover_the_spinner_of_the_enclaves_own_node() {
+    const DOMAIN: u16 = 169;
+    let ks = tempfile::tempdir().unwrap();
+    keystore(ks.path(), &["--enclave", "/brain", "--enclave", "/reward"]);
+    let ctx = secured(DOMAIN, ks.path(), "/brain");
+    let mut brain = node(&ctx, "brain");
+    brain
+        .inner_mut()
+        .spinner()
+        .expect("brain's spinner in the brain enclave");
+    let ctx = secured(DOMAIN, ks.path(), "/reward");
+    let mut impostor = node(&ctx, "brain");
+    let e = impostor
+        .inner_mut()
+        .spinner()
+        .err()
+        .expect("a node named brain in the reward enclave served brain's parameters");
+    assert!(format!("{e:?}").contains("rq/brain/"), "{e:?}");
+}
