@@ -27,6 +27,24 @@
 //! verify against the permissions CA (tampered, or signed by another CA).
 //! The secured participant is still limited to the [`DdsScope`] (loopback
 //! by default), like every participant of this project.
+//!
+//! Limitations of rustdds 0.15's built-in plugins, measured
+//! (`nodes/ros/tests/security.rs`):
+//!
+//! - it checks no certificate dates, neither its own (this module does,
+//!   for the local enclave) nor a remote peer's: a peer that skips these
+//!   checks and holds an expired certificate of the right CA, with a valid
+//!   grant, is authenticated and served; it reads no revocation list;
+//! - it reads only unencrypted PKCS#8 keys (the password is ignored), and
+//!   verifies signed documents only with ECDSA P-256 (an RSA permissions CA
+//!   is refused: "RSA-PSS not yet supported");
+//! - its own errors do not name files ("My own identity certificate does not
+//!   verify against identity CA."), hence the checks here.
+//!
+//! ros2-client's `ContextOptions::enable_security` cannot limit the
+//! participant to loopback (it has no `with_only_networks`), so the
+//! participant is built here with rustdds' builder and handed to
+//! `Context::from_domain_participant`.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
