@@ -6,9 +6,9 @@
 //! way. The chain is serial, so a second core adds no throughput; what it
 //! adds is cross-core wake-ups, and on a virtual machine each of those is
 //! an inter-processor interrupt through the hypervisor that costs more
-//! than a period's computation. Measured on the 2-core CI machine (one
-//! run, `snn-nav run` with 100 simulated s of training): 35x real time
-//! spread over both cores, 77x with every thread on one.
+//! than a period's computation (`cargo bench -p snn-nav-launcher --bench
+//! realtime_factor` measures pinned against spread; the figures are in
+//! the README's benchmark table).
 //!
 //! A thread inherits the affinity of the thread that creates it, so
 //! [`pin_to_one_cpu`] is called before the runtime and the DDS

@@ -422,9 +422,8 @@ impl Running {
 
 /// The runtime the nodes' tasks run on in lockstep: one thread. The tasks
 /// take turns anyway (each period waits for the other node), and a
-/// multi-threaded runtime only adds wake-ups between its workers
-/// (measured on the 2-core CI machine, one run each, every thread on one
-/// CPU: 55x real time with two workers, 77x with one thread).
+/// multi-threaded runtime only adds wake-ups between its workers (the
+/// README's benchmark table has the measured difference).
 pub fn lockstep_runtime() -> std::io::Result<tokio::runtime::Runtime> {
     tokio::runtime::Builder::new_current_thread()
         .enable_all()
