@@ -53,11 +53,11 @@ brain:
       motor_bias: 3.0               # constant current into every motor neuron (both phases)
       train:                        # motor babbling, so the robot tries turns
         group_std: 6.0              # std of the random extra current per motor group, redrawn every hold_ms
-        hold_ms: 150                # ms a group draw is held (150 chosen on validation seeds, see README)
+        hold_ms: 150                # ms a group draw is held (150 chosen on validation seeds, see docs/experiments.md)
         neuron_std: 2.0             # per-ms Gaussian noise std on each motor neuron
       test:                         # background currents: the same law on both sides, no left/right bias
-        group_std: 3.0              # (3.0 chosen on validation seeds, see README)
-        hold_ms: 300                # ms (300 chosen on validation seeds, see README)
+        group_std: 3.0              # (3.0 chosen on validation seeds, see docs/experiments.md)
+        hold_ms: 300                # ms (300 chosen on validation seeds, see docs/experiments.md)
         neuron_std: 2.0
     learning:
       reward_scale: 1.0             # multiplies every reward before it enters dopamine
@@ -109,4 +109,4 @@ brain:
         decay_per_ms: 0.995          # factor per 1 ms applied to dopamine (Table 2)
         min: -1.0                    # dimensionless, lower bound of dopamine (punishment constant -1)
         max: 1.0                     # dimensionless, upper bound of dopamine (reward constant +1)
-      learning_rate: 0.002           # dimensionless, w += learning_rate * DA * eligibility (1 = the reference; 0.002 chosen on validation seeds, see README)
+      learning_rate: 0.002           # dimensionless, w += learning_rate * DA * eligibility (1 = the reference; 0.002 chosen on validation seeds, see docs/experiments.md)

@@ -10,7 +10,7 @@ launcher:
       test:
         episodes: 100               # count, testing episodes with frozen weights (the paper: 100)
         scenario_seed: 2002         # seed of the testing scenarios (never seen in training)
-        timeout: 0.0                # s, testing episode length before it times out (0: the world's episode.timeout, 60 s, as in training; the paper's episodes end only by reaching or colliding: 300 s comes close, see README)
+        timeout: 0.0                # s, testing episode length before it times out (0: the world's episode.timeout, 60 s, as in training; the paper's episodes end only by reaching or colliding: 300 s comes close, see docs/experiments.md)
       record:
         trajectory_every: 10        # control periods between recorded poses (10 = every 0.1 s)
         weights_every: 1.0          # s (simulated), between group-mean-weight samples (Figure 9)
