@@ -1,15 +1,27 @@
 //! `sensor_msgs`: range sensors.
+//!
+//! `sensor_msgs/msg/Range` has two layouts on the wire under one DDS type
+//! name: Jazzy's ends with `float32 variance`, Humble's (and every
+//! distribution before Jazzy) does not. DDS matches on the name alone, so
+//! both arrive at the same reader. [`Range`] reads both, telling them apart
+//! by the sample's length: a sample that ends after `range` is Humble's,
+//! and its `variance` reads as 0 ("unknown", as Jazzy documents 0). It
+//! writes Jazzy's; [`RangeHumble`] writes Humble's, for a peer built on
+//! Humble.
 
+use std::fmt;
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
 use crate::{ros_message, std_msgs::Header};
 
 /// `sensor_msgs/msg/Range` in its **Jazzy** layout (with the trailing
-/// `variance`, which Humble lacks: the two are not wire-compatible).
+/// `variance`); reads Humble's layout too (see the module docs).
 ///
 /// REP-117: `range` is `+inf` when nothing is within `max_range` and `-inf`
 /// when something is closer than `min_range` can measure.
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
+#[derive(Serialize, Clone, Debug, PartialEq, Default)]
 pub struct Range {
     /// Stamp of the reading; frame of the sensor (x along its axis).
     pub header: Header,
@@ -31,3 +43,136 @@ ros_message!(Range, "sensor_msgs", "Range", {
     ULTRASOUND: u8 = 0,
     INFRARED: u8 = 1,
 });
+
+const RANGE_FIELDS: &[&str] = &[
+    "header",
+    "radiation_type",
+    "field_of_view",
+    "min_range",
+    "max_range",
+    "range",
+    "variance",
+];
+
+struct RangeVisitor;
+
+impl<'de> Visitor<'de> for RangeVisitor {
+    type Value = Range;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("sensor_msgs/msg/Range (Jazzy or Humble layout)")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Range, A::Error> {
+        fn field<'de, T: Deserialize<'de>, A: SeqAccess<'de>>(
+            seq: &mut A,
+            i: usize,
+        ) -> Result<T, A::Error> {
+            seq.next_element()?
+                .ok_or_else(|| de::Error::invalid_length(i, &"the fields of sensor_msgs/msg/Range"))
+        }
+        let header = field(&mut seq, 0)?;
+        let radiation_type = field(&mut seq, 1)?;
+        let field_of_view = field(&mut seq, 2)?;
+        let min_range = field(&mut seq, 3)?;
+        let max_range = field(&mut seq, 4)?;
+        let range = field(&mut seq, 5)?;
+        // Humble's sample ends here: reading past its end fails, and
+        // `variance` is then unknown (0).
+        let variance = seq.next_element::<f32>().ok().flatten().unwrap_or(0.0);
+        Ok(Range {
+            header,
+            radiation_type,
+            field_of_view,
+            min_range,
+            max_range,
+            range,
+            variance,
+        })
+    }
+}
+
+impl<'de> Deserialize<'de> for Range {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_struct("Range", RANGE_FIELDS, RangeVisitor)
+    }
+}
+
+/// `sensor_msgs/msg/Range` in the layout of Humble and earlier
+/// distributions (no `variance`), for publishing to a peer built on them.
+/// Same DDS type name as [`Range`].
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
+pub struct RangeHumble {
+    /// Stamp of the reading; frame of the sensor.
+    pub header: Header,
+    /// [`Range::ULTRASOUND`] or [`Range::INFRARED`].
+    pub radiation_type: u8,
+    /// Full opening angle of the beam [rad].
+    pub field_of_view: f32,
+    /// Smallest measurable range [m].
+    pub min_range: f32,
+    /// Largest measurable range [m].
+    pub max_range: f32,
+    /// The range [m] (or ±inf).
+    pub range: f32,
+}
+
+impl ros2_client::Message for RangeHumble {}
+
+impl crate::RosMessage for RangeHumble {
+    const PACKAGE: &'static str = "sensor_msgs";
+    const NAME: &'static str = "Range";
+}
+
+impl From<&Range> for RangeHumble {
+    fn from(r: &Range) -> Self {
+        Self {
+            header: r.header.clone(),
+            radiation_type: r.radiation_type,
+            field_of_view: r.field_of_view,
+            min_range: r.min_range,
+            max_range: r.max_range,
+            range: r.range,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{from_cdr, to_cdr};
+
+    fn sample() -> Range {
+        Range {
+            header: Header::new(Default::default(), "ultrasonic_left"),
+            radiation_type: Range::ULTRASOUND,
+            field_of_view: 0.5,
+            min_range: 0.02,
+            max_range: 4.0,
+            range: 1.25,
+            variance: 0.0001,
+        }
+    }
+
+    #[test]
+    fn reads_both_layouts_by_length() {
+        let jazzy = sample();
+        let jb = to_cdr(&jazzy).unwrap();
+        assert_eq!(from_cdr::<Range>(&jb).unwrap(), jazzy);
+        let humble = RangeHumble::from(&jazzy);
+        let hb = to_cdr(&humble).unwrap();
+        assert_eq!(hb.len() + 4, jb.len(), "Humble's layout is 4 bytes shorter");
+        assert_eq!(hb[..], jb[..hb.len()], "and otherwise the same bytes");
+        let read = from_cdr::<Range>(&hb).unwrap();
+        assert_eq!(read.variance, 0.0, "unknown");
+        assert_eq!(read.range, 1.25);
+        assert_eq!(from_cdr::<RangeHumble>(&hb).unwrap(), humble);
+    }
+
+    #[test]
+    fn a_truncated_sample_is_still_refused() {
+        let jb = to_cdr(&sample()).unwrap();
+        // Missing `range` as well: neither layout.
+        assert!(from_cdr::<Range>(&jb[..jb.len() - 8]).is_err());
+    }
+}

@@ -238,10 +238,18 @@ fn decodes_big_endian_and_refuses_other_layouts() {
         (0.1, 1.0, 0.5)
     );
 
-    // Humble's Range lacks `variance`: decoding it as Jazzy's must fail,
-    // not produce a value.
+    // Humble's Range lacks `variance`: told apart by its length, it reads
+    // with `variance` 0 (unknown) and every other field as sent.
     let humble = &bytes[..bytes.len() - 4];
-    assert!(from_cdr::<Range>(humble).is_err());
+    let h: Range = from_cdr(humble).unwrap();
+    assert_eq!(h.variance, 0.0);
+    assert_eq!(
+        Range {
+            variance: range.variance,
+            ..h
+        },
+        range
+    );
     // Up to 3 bytes of final padding are fine, more means another layout.
     let mut padded = bytes.clone();
     padded.extend([0, 0]);
