@@ -10,7 +10,7 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use crate::error::ConfigError;
-use crate::geometry::Rgba;
+use crate::geometry::{Bounds, Rgba};
 
 /// Largest accepted `obstacles.count` (bounds generation time and memory).
 pub const MAX_OBSTACLES: u32 = 1000;
@@ -53,6 +53,12 @@ pub struct ArenaConfig {
     pub size_x: f64,
     /// Inner extent along y, m.
     pub size_y: f64,
+}
+
+impl From<&ArenaConfig> for Bounds {
+    fn from(a: &ArenaConfig) -> Self {
+        Bounds::new(a.size_x, a.size_y)
+    }
 }
 
 /// A differential-drive robot with a circular footprint centred on the

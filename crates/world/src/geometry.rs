@@ -1,14 +1,15 @@
 //! Poses, colours and the analytic geometry of the world (arena, rotated
 //! rectangles, discs), precomputed for speed.
+//!
+//! This is the crate's ground floor: it imports none of its other modules.
+//! Constructors take plain dimensions and poses; the config and scenario
+//! modules build these shapes from their own types.
 
 use std::f64::consts::{PI, TAU};
 
 use nalgebra::Vector2;
 use parry2d_f64::shape::Cuboid;
 use serde::{Deserialize, Serialize};
-
-use crate::config::ArenaConfig;
-use crate::scenario::Obstacle;
 
 /// A planar pose in the arena (`odom`) frame: position in m, heading `theta`
 /// in rad, counter-clockwise from the arena's +x axis (REP-103).
@@ -99,10 +100,11 @@ pub(crate) struct Bounds {
 }
 
 impl Bounds {
-    pub fn of(a: &ArenaConfig) -> Self {
+    /// The interior of an arena of inner extents `size_x` × `size_y`, m.
+    pub fn new(size_x: f64, size_y: f64) -> Self {
         Bounds {
-            hx: 0.5 * a.size_x,
-            hy: 0.5 * a.size_y,
+            hx: 0.5 * size_x,
+            hy: 0.5 * size_y,
         }
     }
 
@@ -141,10 +143,6 @@ impl Rect {
             radius: half_extents[0].hypot(half_extents[1]),
             cuboid: Cuboid::new(Vector2::new(half_extents[0], half_extents[1])),
         }
-    }
-
-    pub fn of(o: &Obstacle) -> Self {
-        Rect::new(o.center, o.half_extents, o.yaw)
     }
 
     /// A world point in the rectangle's frame.
@@ -280,13 +278,14 @@ pub(crate) struct Body {
 }
 
 impl Body {
-    pub fn new(o: &Obstacle, footprint_radius: f64) -> Self {
-        let rect = Rect::of(o);
+    /// A body of shape `rect` and colour `colour`, for a robot footprint of
+    /// radius `footprint_radius`.
+    pub fn new(rect: Rect, colour: Rgba, footprint_radius: f64) -> Self {
         let reach = rect.radius + footprint_radius;
         Body {
             rect,
             contact_reach2: reach * reach,
-            colour: o.colour,
+            colour,
         }
     }
 }

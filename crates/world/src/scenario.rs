@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{WorldConfig, check_colour};
 use crate::error::ScenarioError;
-use crate::geometry::{Bounds, Pose2, Rect, Rgba, wrap_angle};
+use crate::geometry::{Body, Bounds, Pose2, Rect, Rgba, wrap_angle};
 
 /// A static rectangular obstacle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -23,6 +23,19 @@ pub struct Obstacle {
     pub yaw: f64,
     /// Colour seen by the colour sensors.
     pub colour: Rgba,
+}
+
+impl Obstacle {
+    /// The obstacle's rectangle, frame precomputed.
+    pub(crate) fn rect(&self) -> Rect {
+        Rect::new(self.center, self.half_extents, self.yaw)
+    }
+
+    /// The obstacle as the world uses it, for a robot footprint of radius
+    /// `footprint_radius`.
+    pub(crate) fn body(&self, footprint_radius: f64) -> Body {
+        Body::new(self.rect(), self.colour, footprint_radius)
+    }
 }
 
 /// The target disc. It is a marker, not a physical object: the robot may
@@ -99,7 +112,7 @@ impl Scenario {
     pub fn generate(cfg: &WorldConfig, seed: u64) -> Result<Scenario, ScenarioError> {
         cfg.validate()?;
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let b = Bounds::of(&cfg.arena);
+        let b = Bounds::from(&cfg.arena);
         let oc = &cfg.obstacles;
         let attempts = cfg.episode.placement_attempts;
         let count = oc.count as usize;
@@ -227,7 +240,7 @@ impl Scenario {
     }
 
     fn validate_at(&self, path: &str, cfg: &WorldConfig) -> Result<(), ScenarioError> {
-        let b = Bounds::of(&cfg.arena);
+        let b = Bounds::from(&cfg.arena);
         let walls = format!("walls at x = +-{}, y = +-{}", b.hx, b.hy);
         let mut rects = Vec::with_capacity(self.obstacles.len());
         for (i, o) in self.obstacles.iter().enumerate() {
@@ -256,7 +269,7 @@ impl Scenario {
             }
             check_colour(&format!("{p}.colour"), &o.colour)
                 .map_err(|(f, m)| ScenarioError::invalid(f, m))?;
-            let r = Rect::of(o);
+            let r = o.rect();
             if !r.inside(&b, 0.0) {
                 return Err(ScenarioError::invalid(
                     p,

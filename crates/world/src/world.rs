@@ -169,7 +169,7 @@ impl World {
         let fr = cfg.robot.footprint_radius;
         let mut w = World {
             drive: DiffDrive::of(&cfg.robot),
-            bounds: Bounds::of(&cfg.arena),
+            bounds: Bounds::from(&cfg.arena),
             bodies: Vec::new(),
             footprint: fr,
             footprint2: fr * fr,
@@ -256,7 +256,7 @@ impl World {
         let fr = self.footprint;
         self.bodies.clear();
         self.bodies
-            .extend(scenario.obstacles.iter().map(|o| Body::new(o, fr)));
+            .extend(scenario.obstacles.iter().map(|o| o.body(fr)));
         self.scratch.clear();
         self.scratch.reserve(self.bodies.len());
         self.target = scenario.target.position;
