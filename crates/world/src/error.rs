@@ -1,6 +1,8 @@
 //! Error types. Every error names its culprit (a config field, a scenario
 //! element, a command argument) and the value that was refused.
 
+use std::sync::Arc;
+
 use thiserror::Error;
 
 /// A [`WorldConfig`](crate::WorldConfig) value out of its valid range.
@@ -34,7 +36,10 @@ impl ConfigError {
 }
 
 /// A scenario that could not be generated, parsed or accepted.
-#[derive(Debug, Clone, PartialEq, Error)]
+///
+/// Equality compares [`Json`](ScenarioError::Json) errors by their message
+/// (which includes line and column): `serde_json::Error` has no `==`.
+#[derive(Debug, Clone, Error)]
 #[non_exhaustive]
 pub enum ScenarioError {
     /// The configuration the scenario was generated or checked against is invalid.
@@ -60,11 +65,45 @@ pub enum ScenarioError {
     },
     /// The JSON text is malformed or does not describe a scenario (serde's
     /// message, with line and column).
-    #[error("invalid scenario JSON: {message}")]
+    #[error("invalid scenario JSON: {source}")]
     Json {
-        /// serde_json's description, with line and column.
-        message: String,
+        /// serde_json's error, with line and column. Shared, so that the
+        /// error stays `Clone`: [`source`](std::error::Error::source) is
+        /// this `Arc<serde_json::Error>`.
+        #[source]
+        source: Arc<serde_json::Error>,
     },
+}
+
+impl PartialEq for ScenarioError {
+    fn eq(&self, other: &Self) -> bool {
+        use ScenarioError::*;
+        match (self, other) {
+            (Config(a), Config(b)) => a == b,
+            (
+                CannotPlace {
+                    what: a,
+                    attempts: n,
+                },
+                CannotPlace {
+                    what: b,
+                    attempts: m,
+                },
+            ) => a == b && n == m,
+            (
+                Invalid {
+                    element: a,
+                    problem: p,
+                },
+                Invalid {
+                    element: b,
+                    problem: q,
+                },
+            ) => a == b && p == q,
+            (Json { source: a }, Json { source: b }) => a.to_string() == b.to_string(),
+            _ => false,
+        }
+    }
 }
 
 impl ScenarioError {

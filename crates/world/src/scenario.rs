@@ -82,7 +82,7 @@ fn uniform(rng: &mut Xoshiro256PlusPlus, lo: f64, hi: f64) -> f64 {
 
 fn json_error(e: serde_json::Error) -> ScenarioError {
     ScenarioError::Json {
-        message: e.to_string(),
+        source: std::sync::Arc::new(e),
     }
 }
 

@@ -405,6 +405,13 @@ fn malformed_json_is_a_clear_error() {
     ] {
         let e = Scenario::from_json(text).unwrap_err();
         assert!(matches!(e, ScenarioError::Json { .. }));
+        let cause = std::error::Error::source(&e).expect("the serde_json error is kept");
+        assert!(
+            cause
+                .downcast_ref::<std::sync::Arc<serde_json::Error>>()
+                .is_some(),
+            "{cause:?}"
+        );
         let msg = e.to_string();
         assert!(msg.starts_with("invalid scenario JSON: "), "{msg}");
         assert!(msg.contains(needle), "`{text}`: {msg}");
