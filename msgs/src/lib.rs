@@ -22,10 +22,11 @@
 //! The `.msg` files are the definitions; the Rust types follow them:
 //! `msgs/msg/*.msg` for this package's own messages (the ROS 2 interface
 //! package `snn_nav_msgs`, buildable with colcon) and `msgs/ros2/<pkg>/msg/`
-//! for our copies of the standard Jazzy definitions. The test
-//! `tests/msg_definitions.rs` parses every one of them with [`idl`], reflects
-//! every Rust type with [`reflect`] and fails on any difference in field
-//! names, order, types, constants or default values.
+//! for our copies of the standard Jazzy definitions. The drift test
+//! (`crates/msgs-reflect/tests/msg_definitions.rs`, in the dev-only crate
+//! `snn-nav-msgs-reflect`, which no node links) parses every one of them,
+//! reflects every Rust type through serde and fails on any difference in
+//! field names, order, types, constants or default values.
 //!
 //! # Example
 //!
@@ -57,10 +58,8 @@ use serde::{Serialize, de::DeserializeOwned};
 pub mod big_array;
 pub mod builtin_interfaces;
 pub mod geometry_msgs;
-pub mod idl;
 pub mod msg;
 pub mod nav_msgs;
-pub mod reflect;
 pub mod rosgraph_msgs;
 pub mod sensor_msgs;
 pub mod std_msgs;
@@ -178,76 +177,6 @@ macro_rules! ros_message {
     (@value $int:tt, $v:expr) => { $crate::ConstantValue::Int($v as i128) };
 }
 pub(crate) use ros_message;
-
-/// Describes one message type of this crate for tools and tests that walk
-/// over all of them (see [`all_types`]).
-#[derive(Clone, Copy)]
-pub struct TypeInfo {
-    /// ROS package.
-    pub package: &'static str,
-    /// Message name.
-    pub name: &'static str,
-    /// The constants of the Rust type.
-    pub constants: &'static [Constant],
-    /// Reflects the Rust type's wire layout (see [`reflect::schema_of`]).
-    pub schema: fn() -> Result<reflect::WireType, reflect::ReflectError>,
-    /// Records `Default::default()` of the Rust type as a value tree.
-    pub default_value: fn() -> Result<reflect::Value, reflect::ReflectError>,
-}
-
-impl std::fmt::Debug for TypeInfo {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "TypeInfo({}/msg/{})", self.package, self.name)
-    }
-}
-
-impl TypeInfo {
-    /// The [`TypeInfo`] of `T`.
-    pub fn of<T>() -> Self
-    where
-        T: RosMessage + DeserializeOwned + Default + 'static,
-    {
-        TypeInfo {
-            package: T::PACKAGE,
-            name: T::NAME,
-            constants: T::CONSTANTS,
-            schema: reflect::schema_of::<T>,
-            default_value: || reflect::record(&T::default()),
-        }
-    }
-}
-
-/// Every message type of this crate, standard ones first.
-pub fn all_types() -> Vec<TypeInfo> {
-    vec![
-        TypeInfo::of::<builtin_interfaces::Time>(),
-        TypeInfo::of::<builtin_interfaces::Duration>(),
-        TypeInfo::of::<std_msgs::Header>(),
-        TypeInfo::of::<std_msgs::Float32>(),
-        TypeInfo::of::<std_msgs::Float64>(),
-        TypeInfo::of::<std_msgs::String>(),
-        TypeInfo::of::<std_msgs::ColorRGBA>(),
-        TypeInfo::of::<std_msgs::MultiArrayDimension>(),
-        TypeInfo::of::<std_msgs::MultiArrayLayout>(),
-        TypeInfo::of::<std_msgs::Float64MultiArray>(),
-        TypeInfo::of::<geometry_msgs::Vector3>(),
-        TypeInfo::of::<geometry_msgs::Point>(),
-        TypeInfo::of::<geometry_msgs::Quaternion>(),
-        TypeInfo::of::<geometry_msgs::Pose>(),
-        TypeInfo::of::<geometry_msgs::PoseWithCovariance>(),
-        TypeInfo::of::<geometry_msgs::Twist>(),
-        TypeInfo::of::<geometry_msgs::TwistStamped>(),
-        TypeInfo::of::<geometry_msgs::TwistWithCovariance>(),
-        TypeInfo::of::<nav_msgs::Odometry>(),
-        TypeInfo::of::<sensor_msgs::Range>(),
-        TypeInfo::of::<rosgraph_msgs::Clock>(),
-        TypeInfo::of::<msg::ColourReading>(),
-        TypeInfo::of::<msg::EpisodeEvent>(),
-        TypeInfo::of::<msg::Reward>(),
-        TypeInfo::of::<msg::GroupWeights>(),
-        TypeInfo::of::<msg::SpikeCounts>(),
-    ]
-}
 
 /// Error of [`to_cdr`] / [`from_cdr`].
 #[derive(Debug, thiserror::Error)]

@@ -7,7 +7,7 @@
 //! CDR deserializer is driven the same way. It then serialises the value it
 //! built (with one element in every sequence) through a recording
 //! serializer and checks that `Serialize` walks the same layout, so a
-//! hand-written impl (like [`crate::big_array`]) cannot disagree with its
+//! hand-written impl (like [`snn_nav_msgs::big_array`]) cannot disagree with its
 //! other half unnoticed.
 //!
 //! [`record`] turns any serialisable value into a [`Value`] tree; the drift
@@ -729,7 +729,7 @@ mod tests {
     struct Outer {
         inner: Inner,
         fixed: [f32; 3],
-        #[serde(with = "crate::big_array")]
+        #[serde(with = "snn_nav_msgs::big_array")]
         big: [f64; 40],
         list: Vec<Inner>,
     }

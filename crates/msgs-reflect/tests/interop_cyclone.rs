@@ -34,13 +34,13 @@ use snn_nav_msgs::{
     },
     msg::{ColourReading, EpisodeEvent, GroupWeights, Reward, SpikeCounts},
     nav_msgs::Odometry,
-    reflect::{Value, record},
     rosgraph_msgs::Clock,
     sensor_msgs::Range,
     std_msgs::{
         ColorRGBA, Float32, Float64MultiArray, Header, MultiArrayDimension, MultiArrayLayout,
     },
 };
+use snn_nav_msgs_reflect::reflect::{Value, record};
 use snn_nav_testkit::{Running, inspect};
 
 const RUST_TO_CYCLONE_DOMAIN: u16 = 151;

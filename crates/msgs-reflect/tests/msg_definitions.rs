@@ -3,7 +3,7 @@
 //! The `.msg` files are the source of truth: `msgs/msg/*.msg` (this
 //! package, `snn_nav_msgs`) and `msgs/ros2/<pkg>/msg/*.msg` (our copies of
 //! the standard Jazzy definitions). For every message this test compares,
-//! with the Rust type reflected through serde (`snn_nav_msgs::reflect`):
+//! with the Rust type reflected through serde (`snn_nav_msgs_reflect::reflect`):
 //! field names, order and wire types (nested messages expanded), the
 //! constants (names, types, values) and the default values. It fails if
 //! anyone renames, reorders, retypes, adds or removes a field on either side,
@@ -11,28 +11,30 @@
 
 use std::path::{Path, PathBuf};
 
-use snn_nav_msgs::{
-    ConstantValue, RosMessage, TypeInfo, all_types,
+use snn_nav_msgs::{ConstantValue, RosMessage, sensor_msgs::Range};
+use snn_nav_msgs_reflect::{
+    TypeInfo, all_types,
     idl::{BaseType, Literal, MessageSet, MessageSpec},
     reflect::Value,
-    sensor_msgs::Range,
 };
 
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+/// The `msgs/` folder: the `snn_nav_msgs` interface package and the
+/// `snn-nav-msgs` crate.
+fn msgs_dir() -> PathBuf {
+    snn_nav_testkit::repo_root().join("msgs")
 }
 
 fn load_all() -> MessageSet {
     let mut set = MessageSet::new();
     let own = set
-        .load_dir("snn_nav_msgs", &manifest_dir().join("msg"))
+        .load_dir("snn_nav_msgs", &msgs_dir().join("msg"))
         .unwrap_or_else(|e| panic!("msgs/msg: {e}"));
     assert!(
         own >= 5,
         "expected the 5 snn_nav_msgs messages in msgs/msg, found {own}"
     );
     let std = set
-        .load_tree(&manifest_dir().join("ros2"))
+        .load_tree(&msgs_dir().join("ros2"))
         .unwrap_or_else(|e| panic!("msgs/ros2: {e}"));
     assert!(
         std >= 21,
@@ -324,7 +326,7 @@ fn ros_and_dds_type_names() {
 #[test]
 fn own_messages_are_documented() {
     let mut set = MessageSet::new();
-    set.load_dir("snn_nav_msgs", &manifest_dir().join("msg"))
+    set.load_dir("snn_nav_msgs", &msgs_dir().join("msg"))
         .unwrap();
     let mut undocumented = Vec::new();
     for spec in set.iter() {
@@ -356,7 +358,7 @@ fn read(path: &Path) -> String {
 /// every package its messages use.
 #[test]
 fn interface_package_lists_every_message_and_dependency() {
-    let dir = manifest_dir();
+    let dir = msgs_dir();
     let mut set = MessageSet::new();
     set.load_dir("snn_nav_msgs", &dir.join("msg")).unwrap();
     let cmake = read(&dir.join("CMakeLists.txt"));
