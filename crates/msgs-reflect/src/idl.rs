@@ -251,14 +251,39 @@ pub struct MessageSpec {
     pub constants: Vec<ConstantDef>,
 }
 
-/// A `.msg` file that does not parse, or a message that does not resolve.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{location}: {message}")]
+/// A `.msg` file that does not parse or cannot be read, or a message that
+/// does not resolve.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "{location}: {message}{}",
+    source.as_ref().map(|e| format!(": {e}")).unwrap_or_default()
+)]
 pub struct IdlError {
     /// `pkg/msg/Name.msg:LINE`, or the file path.
     pub location: String,
     /// What is wrong.
     pub message: String,
+    /// The I/O error, when a file or directory could not be read.
+    #[source]
+    pub source: Option<std::io::Error>,
+}
+
+impl IdlError {
+    fn new(location: impl Into<String>, message: impl Into<String>) -> Self {
+        IdlError {
+            location: location.into(),
+            message: message.into(),
+            source: None,
+        }
+    }
+
+    fn io(location: &Path, message: &str, source: std::io::Error) -> Self {
+        IdlError {
+            location: location.display().to_string(),
+            message: message.to_owned(),
+            source: Some(source),
+        }
+    }
 }
 
 fn is_field_name(s: &str) -> bool {
@@ -488,16 +513,16 @@ impl MessageSpec {
     pub fn parse(package: &str, name: &str, text: &str) -> Result<MessageSpec, IdlError> {
         let location = |line: usize| format!("{package}/msg/{name}.msg:{line}");
         if !is_package_name(package) {
-            return Err(IdlError {
-                location: location(0),
-                message: format!("bad package name '{package}'"),
-            });
+            return Err(IdlError::new(
+                location(0),
+                format!("bad package name '{package}'"),
+            ));
         }
         if !is_message_name(name) {
-            return Err(IdlError {
-                location: location(0),
-                message: format!("bad message name '{name}' (want CamelCase)"),
-            });
+            return Err(IdlError::new(
+                location(0),
+                format!("bad message name '{name}' (want CamelCase)"),
+            ));
         }
         let mut spec = MessageSpec {
             package: package.to_owned(),
@@ -530,10 +555,7 @@ impl MessageSpec {
         let mut pending: Vec<String> = Vec::new();
         for (index, raw) in lines.iter().enumerate().skip(first) {
             let number = index + 1;
-            let err = |message: String| IdlError {
-                location: location(number),
-                message,
-            };
+            let err = |message: String| IdlError::new(location(number), message);
             let raw = raw.trim_end();
             if raw.is_empty() {
                 continue;
@@ -664,10 +686,7 @@ impl MessageSet {
     pub fn insert(&mut self, spec: MessageSpec) -> Result<(), IdlError> {
         let key = (spec.package.clone(), spec.name.clone());
         if self.messages.contains_key(&key) {
-            return Err(IdlError {
-                location: spec.full_name(),
-                message: "defined twice".into(),
-            });
+            return Err(IdlError::new(spec.full_name(), "defined twice"));
         }
         self.messages.insert(key, spec);
         Ok(())
@@ -675,10 +694,7 @@ impl MessageSet {
 
     /// Parses every `*.msg` file of `dir` as messages of `package`.
     pub fn load_dir(&mut self, package: &str, dir: &Path) -> Result<usize, IdlError> {
-        let io_err = |e: std::io::Error| IdlError {
-            location: dir.display().to_string(),
-            message: e.to_string(),
-        };
+        let io_err = |e| IdlError::io(dir, "cannot list the directory", e);
         let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
             .map_err(io_err)?
             .map(|entry| entry.map(|e| e.path()))
@@ -691,10 +707,8 @@ impl MessageSet {
                 .file_stem()
                 .and_then(|s| s.to_str())
                 .unwrap_or_default();
-            let text = std::fs::read_to_string(path).map_err(|e| IdlError {
-                location: path.display().to_string(),
-                message: e.to_string(),
-            })?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| IdlError::io(path, "cannot read the file", e))?;
             let spec = MessageSpec::parse(package, name, &text)?;
             self.files
                 .insert((package.to_owned(), name.to_owned()), path.clone());
@@ -705,10 +719,7 @@ impl MessageSet {
 
     /// Parses a tree laid out as `root/<package>/msg/*.msg`.
     pub fn load_tree(&mut self, root: &Path) -> Result<usize, IdlError> {
-        let io_err = |e: std::io::Error| IdlError {
-            location: root.display().to_string(),
-            message: e.to_string(),
-        };
+        let io_err = |e| IdlError::io(root, "cannot list the directory", e);
         let mut packages: Vec<PathBuf> = std::fs::read_dir(root)
             .map_err(io_err)?
             .map(|entry| entry.map(|e| e.path()))
@@ -756,9 +767,11 @@ impl MessageSet {
     }
 
     fn lookup(&self, package: &str, name: &str, from: &str) -> Result<&MessageSpec, IdlError> {
-        self.get(package, name).ok_or_else(|| IdlError {
-            location: from.to_owned(),
-            message: format!("refers to {package}/msg/{name}, which is not in the set"),
+        self.get(package, name).ok_or_else(|| {
+            IdlError::new(
+                from,
+                format!("refers to {package}/msg/{name}, which is not in the set"),
+            )
         })
     }
 
@@ -775,10 +788,10 @@ impl MessageSet {
     ) -> Result<WireType, IdlError> {
         let full = format!("{package}/msg/{name}");
         if stack.contains(&full) {
-            return Err(IdlError {
-                location: full,
-                message: format!("recursive definition via {}", stack.join(" -> ")),
-            });
+            return Err(IdlError::new(
+                full,
+                format!("recursive definition via {}", stack.join(" -> ")),
+            ));
         }
         let spec = self.lookup(package, name, stack.last().map_or(&full, |s| s))?;
         stack.push(full);
@@ -818,10 +831,7 @@ impl MessageSet {
     fn default_inner(&self, package: &str, name: &str, depth: usize) -> Result<Value, IdlError> {
         let full = format!("{package}/msg/{name}");
         if depth > 32 {
-            return Err(IdlError {
-                location: full,
-                message: "nested too deeply (recursive?)".into(),
-            });
+            return Err(IdlError::new(full, "nested too deeply (recursive?)"));
         }
         let spec = self.lookup(package, name, &full)?;
         let mut fields = Vec::with_capacity(spec.fields.len());
@@ -832,10 +842,8 @@ impl MessageSet {
                     (BaseType::Message { package, name }, _) => {
                         self.default_inner(package, name, depth + 1)
                     }
-                    (base, lit) => literal_value(base, lit).map_err(|message| IdlError {
-                        location: location.clone(),
-                        message,
-                    }),
+                    (base, lit) => literal_value(base, lit)
+                        .map_err(|message| IdlError::new(location.clone(), message)),
                 }
             };
             let value = match (field.ty.array, &field.default) {
@@ -859,10 +867,10 @@ impl MessageSet {
                     )
                 }
                 (_, Some(other)) => {
-                    return Err(IdlError {
+                    return Err(IdlError::new(
                         location,
-                        message: format!("array field with scalar default {other:?}"),
-                    });
+                        format!("array field with scalar default {other:?}"),
+                    ));
                 }
             };
             fields.push((field.name.clone(), value));
@@ -1060,5 +1068,19 @@ string[] names [\"a, b\", 'c']
                 .message
                 .contains("recursive")
         );
+    }
+
+    #[test]
+    fn unreadable_directory_keeps_the_io_error() {
+        let missing = std::env::temp_dir().join("snn-nav-msgs-reflect-no-such-dir");
+        let err = MessageSet::new()
+            .load_dir("a", &missing)
+            .expect_err("the directory does not exist");
+        let io = err.source.as_ref().expect("the I/O error is kept");
+        assert_eq!(io.kind(), std::io::ErrorKind::NotFound);
+        assert!(std::error::Error::source(&err).is_some());
+        let text = err.to_string();
+        assert!(text.starts_with(&missing.display().to_string()), "{text}");
+        assert!(text.contains("cannot list the directory: "), "{text}");
     }
 }
