@@ -155,10 +155,10 @@ impl SensorGeom {
         }
     }
 
-    /// Sensor origin and unit axis in the world, for a robot at (x, y) with
-    /// heading cos/sin (c, s).
+    /// Sensor origin and unit axis in the world, for a robot at `r`.
     #[inline]
-    pub fn frame(&self, x: f64, y: f64, c: f64, s: f64) -> (f64, f64, f64, f64) {
+    pub fn frame(&self, r: &RobotAt) -> (f64, f64, f64, f64) {
+        let RobotAt { x, y, c, s } = *r;
         (
             x + c * self.mx - s * self.my,
             y + s * self.mx + c * self.my,
@@ -248,18 +248,31 @@ fn wall_exit(b: &Bounds, ox: f64, oy: f64, dx: f64, dy: f64, max: f64) -> Option
     (n < max * a).then(|| n / a)
 }
 
+/// Where the robot is: position (m) and heading as its cosine and sine.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RobotAt {
+    pub x: f64,
+    pub y: f64,
+    pub c: f64,
+    pub s: f64,
+}
+
+/// Where the target is and what colour it shows.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TargetAt {
+    pub at: [f64; 2],
+    pub colour: Rgba,
+}
+
 /// Nearest echo (m) of an ultrasonic sensor, or `None` when nothing is
 /// nearer than its range.
 pub(crate) fn nearest_echo(
     g: &SensorGeom,
     bounds: &Bounds,
     bodies: &[Body],
-    x: f64,
-    y: f64,
-    c: f64,
-    s: f64,
+    robot: &RobotAt,
 ) -> Option<f64> {
-    let (ox, oy, ax, ay) = g.frame(x, y, c, s);
+    let (ox, oy, ax, ay) = g.frame(robot);
     if !(ox.abs() < bounds.hx && oy.abs() < bounds.hy) {
         // The sensor is in (or beyond) a wall: only possible after a collision.
         return Some(0.0);
@@ -308,19 +321,18 @@ pub(crate) struct LocalView {
 /// Most salient object of a colour sensor: (colour, salience), or `None`.
 /// `scratch` is reused storage (no allocation once it has grown to the
 /// number of obstacles).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn most_salient(
     g: &SensorGeom,
     bodies: &[Body],
-    target: [f64; 2],
-    target_colour: Rgba,
+    target: &TargetAt,
     scratch: &mut Vec<LocalView>,
-    x: f64,
-    y: f64,
-    c: f64,
-    s: f64,
+    robot: &RobotAt,
 ) -> Option<(Rgba, f64)> {
-    let (ox, oy, ax, ay) = g.frame(x, y, c, s);
+    let TargetAt {
+        at: target,
+        colour: target_colour,
+    } = *target;
+    let (ox, oy, ax, ay) = g.frame(robot);
     let range = g.range;
     scratch.clear();
     for (index, b) in bodies.iter().enumerate() {

@@ -15,8 +15,8 @@ use crate::geometry::{Body, Bounds, Pose2, Rgba, wrap_angle};
 use crate::kinematics::{DiffDrive, WheelSpeeds, arc_step};
 use crate::scenario::Scenario;
 use crate::sensors::{
-    ColourReading, LEFT, LocalView, RIGHT, RangeReading, RayLayout, SensorGeom, SensorReadings,
-    most_salient, nearest_echo,
+    ColourReading, LEFT, LocalView, RIGHT, RangeReading, RayLayout, RobotAt, SensorGeom,
+    SensorReadings, TargetAt, most_salient, nearest_echo,
 };
 
 /// How an episode ended.
@@ -475,10 +475,7 @@ impl World {
             &self.ultrasonic[k],
             &self.bounds,
             &self.bodies,
-            self.x,
-            self.y,
-            self.c,
-            self.s,
+            &self.robot_at(),
         );
         let noise = self.noise(self.us_noise);
         let range = match echo {
@@ -503,16 +500,13 @@ impl World {
     }
 
     fn colour_reading(&mut self, k: usize) -> ColourReading {
+        let (robot, target) = (self.robot_at(), self.target_at());
         let seen = most_salient(
             &self.colour[k],
             &self.bodies,
-            self.target,
-            self.target_colour,
+            &target,
             &mut self.scratch,
-            self.x,
-            self.y,
-            self.c,
-            self.s,
+            &robot,
         );
         let noise = self.noise(self.colour_noise);
         match seen {
@@ -528,22 +522,35 @@ impl World {
     /// salient object), noise aside. Draws no noise, so it does not change
     /// the noise sequence of [`World::sense`].
     pub fn target_reported(&mut self) -> bool {
+        let (robot, target) = (self.robot_at(), self.target_at());
         (0..2).any(|k| {
             matches!(
                 most_salient(
                     &self.colour[k],
                     &self.bodies,
-                    self.target,
-                    self.target_colour,
+                    &target,
                     &mut self.scratch,
-                    self.x,
-                    self.y,
-                    self.c,
-                    self.s,
+                    &robot,
                 ),
                 Some((colour, _)) if colour == self.target_colour
             )
         })
+    }
+
+    fn robot_at(&self) -> RobotAt {
+        RobotAt {
+            x: self.x,
+            y: self.y,
+            c: self.c,
+            s: self.s,
+        }
+    }
+
+    fn target_at(&self) -> TargetAt {
+        TargetAt {
+            at: self.target,
+            colour: self.target_colour,
+        }
     }
 
     /// The robot's pose in the arena frame, heading in (−π, π].
