@@ -6,6 +6,7 @@
 use serde::Deserialize;
 use snn_nav_brain::{BrainConfig, Phase};
 
+use crate::decl::Declaration;
 use crate::error::{ConfigError, non_negative, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
@@ -117,5 +118,9 @@ impl NodeParams for BrainParams {
         self.brain
             .validate()
             .map_err(|e| ConfigError::invalid(e.field, e.message))
+    }
+
+    fn declarations() -> &'static [Declaration] {
+        crate::decl::brain::DECLARATIONS
     }
 }

@@ -6,6 +6,17 @@
 //! Names are the dotted names of the parameter files (`decoding.turn_gain`);
 //! a `*` segment stands for any key of a table whose keys the user chooses
 //! (`network.populations.*.size`).
+//!
+//! Each node's list lives in a file of its own (`decl/brain.rs`,
+//! `decl/simulator.rs`, `decl/reward.rs`, `decl/launcher.rs`) and is served
+//! by [`crate::NodeParams::declarations`]. A range and the constraints of
+//! an array apply to each of its elements; `constraints` clauses are
+//! separated by `; `.
+
+pub(crate) mod brain;
+pub(crate) mod launcher;
+pub(crate) mod reward;
+pub(crate) mod simulator;
 
 use serde_yaml_ng::Value;
 

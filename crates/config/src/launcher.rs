@@ -7,6 +7,7 @@ use snn_nav_experiment::baselines::BaselinesConfig;
 use snn_nav_experiment::{Protocol, Setup};
 
 use crate::brain::BrainParams;
+use crate::decl::Declaration;
 use crate::error::{ConfigError, non_negative};
 use crate::file::{ParamFile, Params};
 use crate::load::{self, NodeParams};
@@ -75,6 +76,10 @@ impl NodeParams for LauncherParams {
             "checkpoint.every_sim_seconds",
             self.checkpoint.every_sim_seconds,
         )
+    }
+
+    fn declarations() -> &'static [Declaration] {
+        crate::decl::launcher::DECLARATIONS
     }
 }
 

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use crate::decl::Declaration;
 use crate::error::ConfigError;
 use crate::file::{ParamFile, Params};
 
@@ -24,6 +25,11 @@ pub trait NodeParams: Sized {
 
     /// Checks what the types cannot express: ranges, cross-field rules.
     fn validate(&self) -> Result<(), ConfigError>;
+
+    /// The declaration of every parameter of the node (see [`crate::decl`]):
+    /// every leaf of the shipped file has one, and their ranges and
+    /// constraints say what [`Self::validate`] enforces.
+    fn declarations() -> &'static [Declaration];
 }
 
 /// The shipped defaults of `N`'s node, as a tree.

@@ -5,6 +5,7 @@
 use serde::Deserialize;
 use snn_nav_reward::SensorRewardConfig;
 
+use crate::decl::Declaration;
 use crate::error::{ConfigError, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
@@ -51,5 +52,9 @@ impl NodeParams for RewardParams {
         self.rule
             .validate()
             .map_err(|e| ConfigError::invalid(format!("rule.{}", e.field), e.message))
+    }
+
+    fn declarations() -> &'static [Declaration] {
+        crate::decl::reward::DECLARATIONS
     }
 }

@@ -8,6 +8,7 @@ use snn_nav_reward::RewardConfig;
 use snn_nav_session::{FaultConfig, SessionConfig};
 use snn_nav_world::WorldConfig;
 
+use crate::decl::Declaration;
 use crate::error::{ConfigError, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
@@ -127,6 +128,10 @@ impl NodeParams for SimulatorParams {
             .validate()
             .map_err(|e| ConfigError::library("faults", e))?;
         Ok(())
+    }
+
+    fn declarations() -> &'static [Declaration] {
+        crate::decl::simulator::DECLARATIONS
     }
 }
 
