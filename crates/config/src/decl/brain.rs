@@ -429,7 +429,7 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "1",
         "Upper weight bound",
     )
-    .constraints(">= w_min; |gain × w_max| <= 1000000"),
+    .constraints(">= w_min; abs(gain × w_max) <= 1000000"),
     D::new(
         "network.projections.*.plastic",
         T::Bool,
@@ -442,7 +442,7 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "mV/ms",
         "Current a presynaptic spike injects per unit weight, one 1 ms step later",
     )
-    .constraints("finite; |gain × w_max| <= 1000000"),
+    .constraints("finite; abs(gain × w_max) <= 1000000"),
     // --- The network: DA-STDP and dopamine ---------------------------------
     D::new(
         "network.plasticity.trace_decay_per_ms",
