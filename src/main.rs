@@ -5,7 +5,7 @@ mod run;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use snn_nav_commands::{experiment, figures, probe, sweep};
+use snn_nav_commands::{experiment, figures, params, probe, sweep};
 
 /// A mobile robot that learns target attraction and obstacle avoidance with
 /// a spiking network, as ROS 2 nodes over DDS.
@@ -38,6 +38,10 @@ enum Command {
     /// Probe the spiking network's building blocks: a neuron's spike
     /// train, a synapse's weight trajectory.
     Probe(probe::ProbeArgs),
+    /// Every node's parameters (type, unit, shipped value, dynamic or
+    /// read-only, range, description) as a table or Markdown, or a node's
+    /// merged parameters as a ROS 2 parameter file (`--yaml NODE`).
+    Params(params::ParamsArgs),
     /// Train and test the robot in-process, without DDS (same seeds, same
     /// outcomes as `run`).
     Experiment(experiment::ExperimentArgs),
@@ -57,6 +61,7 @@ fn main() -> ExitCode {
             _ => snn_nav_reward_node::process::run_process(args.clone()),
         },
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
+        Command::Params(args) => params::run(args, &mut std::io::stdout().lock()),
         Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
         Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),
     };

@@ -7,10 +7,12 @@
 //! | [`sweep`] | `snn-nav sweep`: many training seeds in parallel, mean and 95 % CI |
 //! | [`figures`] | `snn-nav figures`: the figures from a results JSON |
 //! | [`probe`] | `snn-nav probe`: a neuron's spike train, a synapse's trajectory |
+//! | [`params`] | `snn-nav params`: every node's declared parameters as tables, Markdown or a parameter file |
 //! | [`report`] | the results table, JSON and CSV (also used by `snn-nav run`) |
 
 pub mod experiment;
 pub mod figures;
+pub mod params;
 pub mod probe;
 pub mod report;
 pub mod sweep;
