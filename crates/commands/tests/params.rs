@@ -1,11 +1,29 @@
-//! `snn-nav params`: a table row per declaration, and `--yaml` writes
-//! parameter files that load back.
+//! `snn-nav params`: the committed `docs/parameters.md` is the command's
+//! output, and `--yaml` writes parameter files that load back.
 
 use snn_nav_commands::params::{self, NODES};
 use snn_nav_config::decl::{self, ParamType};
 use snn_nav_config::file::ParamFile;
 use snn_nav_config::load::{self, NodeParams};
 use snn_nav_config::{BrainParams, LauncherParams, RewardParams, SimulatorParams};
+
+#[test]
+fn docs_parameters_md_is_the_commands_output() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/parameters.md");
+    let committed = std::fs::read_to_string(path).expect("docs/parameters.md");
+    let generated = params::markdown(None).unwrap();
+    if committed != generated {
+        let line = committed
+            .lines()
+            .zip(generated.lines())
+            .position(|(a, b)| a != b)
+            .map_or_else(|| "past the shorter".into(), |i| format!("{}", i + 1));
+        panic!(
+            "docs/parameters.md differs from `snn-nav params --markdown` (first at line {line}); \
+             regenerate it: cargo run --release -- params --markdown > docs/parameters.md"
+        );
+    }
+}
 
 #[test]
 fn tables_have_a_row_per_declaration() {
