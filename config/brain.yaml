@@ -18,6 +18,11 @@ brain:
       keep: 3                       # count, checkpoints kept
     group_weights_period: 1.0       # s (simulated), between ~/group_weights messages
     record_raster_seconds: 0.0      # s (simulated), spike raster recorded at each phase start for figures (0 = off)
+    cmd_vel_type: twist             # twist (e-puck, TurtleBot3 Humble drivers) or twist_stamped (Jazzy's diff_drive_controller, TurtleBot3 and Webots e-puck on Jazzy)
+    base_frame: base_link           # frame id of a TwistStamped command
+    sensor_qos:                     # QoS of the four sensor subscriptions
+      reliability: best_effort      # best_effort (matches every writer) or reliable (matches only reliable writers)
+      depth: 5                      # count, history kept per topic
     # --- The brain (crate snn-nav-brain, struct BrainConfig) -----------------
     groups:                         # network group names the brain drives and reads
       target_left: tarL

@@ -10,6 +10,9 @@ reward:
     control_period: 0.01            # s, realtime judging period
     sensor_timeout: 0.5             # s (wall), realtime: judge nothing while a sensor is silent this long
     frame_id: base_link             # frame of the published reward
+    sensor_qos:                     # QoS of the four sensor subscriptions
+      reliability: best_effort      # best_effort (matches every writer) or reliable (matches only reliable writers)
+      depth: 5                      # count, history kept per topic
     rule:
       target_colour: { r: 0.9, g: 0.1, b: 0.1, a: 1.0 }   # the target's colour as the colour sensors report it
       colour_tolerance: 0.2         # 1, largest per-channel difference still read as the target

@@ -14,6 +14,10 @@ simulator:
     watchdog_timeout: 0.5           # s (simulated), realtime: stop the robot when commands stop (diff_drive_controller's default)
     lockstep_resend: 0.25           # s (wall), lockstep: re-send the frame when no command came, so no lost message deadlocks the loop
     cmd_vel_type: twist             # twist (e-puck, TurtleBot3 drivers) or twist_stamped (Jazzy diff_drive_controller)
+    range_layout: jazzy             # sensor_msgs/Range layout published: jazzy (with variance) or humble (without: a robot built on Humble)
+    sensor_qos:                     # QoS of the published sensor topics (ultrasonic, colour, odom)
+      reliability: best_effort      # best_effort (rclcpp's SensorDataQoS) or reliable
+      depth: 5                      # count, history kept per topic
     publish_clock: true             # bool, publish /clock (simulated time)
     noise_seed: 7                   # seed of the sensor noise generators
     faults:                         # fault injection for robustness experiments (all off by default)

@@ -26,7 +26,9 @@ enum Command {
     Figures(figures::FiguresArgs),
     /// Run one node as this process: `snn-nav node simulator|brain|reward
     /// [--dds-interfaces ...] [--ros-args ...]` (the same as the
-    /// `snn-nav-simulator`, `snn-nav-brain` and `snn-nav-reward` binaries).
+    /// `snn-nav-simulator`, `snn-nav-brain` and `snn-nav-reward` binaries;
+    /// `snn-nav node brain --help` is the node's own help).
+    #[command(disable_help_flag = true)]
     Node {
         /// Which node.
         #[arg(value_parser = ["simulator", "brain", "reward"])]

@@ -10,7 +10,9 @@ use crate::decl::Declaration;
 use crate::error::{ConfigError, non_negative, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
+use crate::qos::SensorQos;
 use crate::shipped;
+use crate::simulator::CmdVelType;
 
 /// How the brain paces itself.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -70,6 +72,12 @@ pub struct BrainNodeParams {
     /// Record a spike raster of this many seconds at each phase start, for
     /// the figures (0: none; read through the node's handle).
     pub record_raster_seconds: f64,
+    /// Message type published on `cmd_vel`.
+    pub cmd_vel_type: CmdVelType,
+    /// Frame id of a `TwistStamped` command (the robot's body frame).
+    pub base_frame: String,
+    /// QoS of the sensor subscriptions.
+    pub sensor_qos: SensorQos,
 }
 
 /// Every parameter of the brain node.
@@ -105,6 +113,7 @@ impl NodeParams for BrainParams {
             positive(name, v)?;
         }
         non_negative("record_raster_seconds", n.record_raster_seconds)?;
+        n.sensor_qos.validate()?;
         let period_ms = (n.control_period * 1000.0).round();
         if period_ms as u32 != self.brain.encoding.period_ms {
             return Err(ConfigError::invalid(

@@ -9,6 +9,7 @@ use crate::decl::Declaration;
 use crate::error::{ConfigError, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
+use crate::qos::SensorQos;
 use crate::shipped;
 
 /// How the reward node paces itself.
@@ -33,6 +34,8 @@ pub struct RewardParams {
     pub sensor_timeout: f64,
     /// Frame id of the published reward.
     pub frame_id: String,
+    /// QoS of the sensor subscriptions.
+    pub sensor_qos: SensorQos,
     /// The rule.
     pub rule: SensorRewardConfig,
 }
@@ -49,6 +52,7 @@ impl NodeParams for RewardParams {
     fn validate(&self) -> Result<(), ConfigError> {
         positive("control_period", self.control_period)?;
         positive("sensor_timeout", self.sensor_timeout)?;
+        self.sensor_qos.validate()?;
         self.rule
             .validate()
             .map_err(|e| ConfigError::invalid(format!("rule.{}", e.field), e.message))

@@ -12,6 +12,7 @@ use crate::decl::Declaration;
 use crate::error::{ConfigError, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
+use crate::qos::SensorQos;
 use crate::shipped;
 
 /// How simulated time relates to the wall clock.
@@ -34,6 +35,17 @@ pub enum CmdVelType {
     Twist,
     /// `geometry_msgs/msg/TwistStamped` (Jazzy's diff_drive_controller).
     TwistStamped,
+}
+
+/// Which layout of `sensor_msgs/msg/Range` the simulator publishes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RangeLayout {
+    /// Jazzy and newer (with the trailing `variance`).
+    Jazzy,
+    /// Humble and earlier (without it), to stand in for a robot whose
+    /// driver was built on Humble.
+    Humble,
 }
 
 /// Frame ids (REP-105).
@@ -88,6 +100,10 @@ pub struct SimulatorParams {
     pub lockstep_resend: f64,
     /// Message type on `cmd_vel`.
     pub cmd_vel_type: CmdVelType,
+    /// Layout of the published `Range` messages.
+    pub range_layout: RangeLayout,
+    /// QoS of the published sensor topics.
+    pub sensor_qos: SensorQos,
     /// Publish `/clock`.
     pub publish_clock: bool,
     /// Frame ids.
@@ -118,6 +134,7 @@ impl NodeParams for SimulatorParams {
         positive("control_period", self.control_period)?;
         positive("watchdog_timeout", self.watchdog_timeout)?;
         positive("lockstep_resend", self.lockstep_resend)?;
+        self.sensor_qos.validate()?;
         self.world
             .validate()
             .map_err(|e| ConfigError::library("world", e))?;

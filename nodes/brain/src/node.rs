@@ -2,11 +2,11 @@
 //!
 //! | topic (relative, remappable) | type | QoS | |
 //! |---|---|---|---|
-//! | `ultrasonic/left`, `ultrasonic/right` | `sensor_msgs/msg/Range` | sensor data | subscribed |
-//! | `colour/left`, `colour/right` | `snn_nav_msgs/msg/ColourReading` | sensor data | subscribed |
+//! | `ultrasonic/left`, `ultrasonic/right` | `sensor_msgs/msg/Range` (Jazzy or Humble layout) | `sensor_qos` (best effort) | subscribed |
+//! | `colour/left`, `colour/right` | `snn_nav_msgs/msg/ColourReading` | `sensor_qos` (best effort) | subscribed |
 //! | `reward` | `snn_nav_msgs/msg/Reward` | reliable | subscribed |
 //! | `~/phase` | `std_msgs/msg/String` (`train` / `test`) | reliable | subscribed |
-//! | `cmd_vel` | `geometry_msgs/msg/Twist` | reliable | published |
+//! | `cmd_vel` | `geometry_msgs/msg/Twist`, or `TwistStamped` (parameter `cmd_vel_type`) | reliable | published |
 //! | `~/dopamine` | `std_msgs/msg/Float32` | reliable | published, every period |
 //! | `~/spike_counts` | `snn_nav_msgs/msg/SpikeCounts` (motor groups) | sensor data | published, every period |
 //! | `~/group_weights` | `snn_nav_msgs/msg/GroupWeights` | reliable | published every `group_weights_period` |
@@ -28,9 +28,9 @@ use std::time::Duration;
 use ros2_client::{Context, NodeOptions, Publisher};
 use snn_nav_brain::record::{Recorder, Records};
 use snn_nav_brain::{Action, Brain, Phase, SensorHold, SensorInput};
-use snn_nav_config::{BrainParams, BrainTimeMode};
+use snn_nav_config::{BrainParams, BrainTimeMode, CmdVelType};
 use snn_nav_msgs::RosMessage;
-use snn_nav_msgs::geometry_msgs::Twist;
+use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{GroupWeights, Reward, SpikeCounts};
 use snn_nav_msgs::std_msgs::{Float32, String as RosString};
 use snn_nav_persist::CheckpointStore;
@@ -39,7 +39,7 @@ use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_spiking::Network;
-use snn_nav_wire::commands::twist;
+use snn_nav_wire::commands::{twist, twist_stamped};
 use snn_nav_wire::inputs::{Dropped, Reading, subscribe_sensors};
 use snn_nav_wire::reward::reward_value;
 use snn_nav_wire::time::{header, stamp_ns};
@@ -186,8 +186,32 @@ pub(crate) enum In {
     Bad(Dropped),
 }
 
+/// The command publisher, of the type the robot's driver takes.
+enum CmdPublisher {
+    /// `geometry_msgs/msg/Twist`.
+    Twist(Publisher<Twist>),
+    /// `geometry_msgs/msg/TwistStamped`, in `frame`.
+    Stamped {
+        /// The publisher.
+        publisher: Publisher<TwistStamped>,
+        /// Frame id of the commands.
+        frame: String,
+    },
+}
+
+impl CmdPublisher {
+    fn send(&self, a: Action, stamp: u64) -> Result<(), snn_nav_ros::PublishError> {
+        match self {
+            Self::Twist(p) => p.send("cmd_vel", twist(a)),
+            Self::Stamped { publisher, frame } => {
+                publisher.send("cmd_vel", twist_stamped(a, stamp, frame))
+            }
+        }
+    }
+}
+
 struct Pubs {
-    cmd: Publisher<Twist>,
+    cmd: CmdPublisher,
     dopamine: Publisher<Float32>,
     spikes: Publisher<SpikeCounts>,
     weights: Publisher<GroupWeights>,
@@ -232,7 +256,7 @@ impl BrainNode {
         // Rewards have a queue of their own, so that a flood of them cannot
         // crowd out the sensors.
         let (reward_tx, rewards) = mpsc::channel(4096);
-        subscribe_sensors(&mut node, &tx, |r| match r {
+        subscribe_sensors(&mut node, &tx, &params.node.sensor_qos, |r| match r {
             Ok(p) => In::Part {
                 stamp: p.stamp,
                 slot: p.slot,
@@ -267,7 +291,21 @@ impl BrainNode {
         });
 
         let pubs = Pubs {
-            cmd: node.publisher("cmd_vel", Twist::type_name(), qos::reliable())?,
+            cmd: match params.node.cmd_vel_type {
+                CmdVelType::Twist => CmdPublisher::Twist(node.publisher(
+                    "cmd_vel",
+                    Twist::type_name(),
+                    qos::reliable(),
+                )?),
+                CmdVelType::TwistStamped => CmdPublisher::Stamped {
+                    publisher: node.publisher(
+                        "cmd_vel",
+                        TwistStamped::type_name(),
+                        qos::reliable(),
+                    )?,
+                    frame: params.node.base_frame.clone(),
+                },
+            },
             dopamine: node.publisher("~/dopamine", Float32::type_name(), qos::reliable())?,
             spikes: node.publisher(
                 "~/spike_counts",
@@ -418,8 +456,10 @@ impl BrainNode {
         Ok(())
     }
 
+    /// Publishes a command; a `TwistStamped` carries the stamp of the
+    /// frame it answers (the last one ticked).
     pub(crate) fn publish_cmd(&self, a: Action) -> Result<(), BrainNodeError> {
-        Ok(self.pubs.cmd.send("cmd_vel", twist(a))?)
+        Ok(self.pubs.cmd.send(a, self.last_stamp)?)
     }
 
     /// Stops the robot (a silent sensor): a zero command, nothing learned.

@@ -12,7 +12,9 @@ use crate::BrainNode;
 /// Runs the node with command-line `args` (without the program name) until
 /// SIGINT or SIGTERM.
 pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
-    let p = NodeProcess::from_args("snn-nav-brain", "brain", args)?;
+    let Some(p) = NodeProcess::from_args("snn-nav-brain", "brain", args)? else {
+        return Ok(());
+    };
     let params = snn_nav_config::load::<BrainParams>(
         &p.namespace,
         &p.name,

@@ -55,7 +55,7 @@ impl RewardNode {
         let judge = SensorJudge::new(params.rule.clone()).map_err(RewardNodeError::Rule)?;
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
         let (tx, incoming) = mpsc::channel(1024);
-        subscribe_sensors(&mut node, &tx, |r| r)?;
+        subscribe_sensors(&mut node, &tx, &params.sensor_qos, |r| r)?;
         let publisher = node.publisher("reward", Reward::type_name(), qos::reliable())?;
         Ok(Self {
             params,

@@ -10,7 +10,9 @@ use crate::RewardNode;
 /// Runs the node with command-line `args` (without the program name) until
 /// SIGINT or SIGTERM.
 pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
-    let p = NodeProcess::from_args("snn-nav-reward", "reward", args)?;
+    let Some(p) = NodeProcess::from_args("snn-nav-reward", "reward", args)? else {
+        return Ok(());
+    };
     let params = snn_nav_config::load::<RewardParams>(
         &p.namespace,
         &p.name,

@@ -21,7 +21,7 @@ pub enum ArgsError {
     },
     /// An unknown flag inside `--ros-args`.
     #[error(
-        "--ros-args: unknown argument {0:?} (known: -r/--remap, -p/--param, --params-file, --log-level)"
+        "--ros-args: unknown argument {0:?} (known: -r/--remap, -p/--param, --params-file, --log-level, -e/--enclave)"
     )]
     Unknown(String),
     /// A remap rule or name is invalid.
@@ -44,6 +44,8 @@ pub struct RosArgs {
     pub params_files: Vec<String>,
     /// `--log-level level` (handed to tracing's filter).
     pub log_level: Option<String>,
+    /// `-e PATH` / `--enclave PATH`: the DDS Security enclave.
+    pub enclave: Option<String>,
 }
 
 impl RosArgs {
@@ -74,6 +76,7 @@ impl RosArgs {
                 "-p" | "--param" => ros.params.push(value(&a)?),
                 "--params-file" => ros.params_files.push(value(&a)?),
                 "--log-level" => ros.log_level = Some(value(&a)?),
+                "-e" | "--enclave" => ros.enclave = Some(value(&a)?),
                 _ => return Err(ArgsError::Unknown(a)),
             }
         }

@@ -2,7 +2,9 @@
 //! (`--dds-interfaces`, then `--ros-args ...` as `ros2 run` passes them),
 //! logging, the DDS domain and scope, and a runtime.
 
-use clap::Parser;
+use std::process::ExitCode;
+
+use clap::{CommandFactory, FromArgMatches, Parser};
 
 use crate::args::{ArgsError, RosArgs};
 use crate::dds::{DdsError, DdsScope, domain_id_from_env};
@@ -53,27 +55,53 @@ pub struct NodeProcess {
 
 impl NodeProcess {
     /// Parses `args` (without the program name) for the node whose default
-    /// name is `default_name`, and starts logging.
+    /// name is `default_name`, and starts logging. `None`: `--help` or
+    /// `--version` was asked for and printed, and the process should exit
+    /// with success.
     pub fn from_args(
-        program: &str,
+        program: &'static str,
         default_name: &str,
         args: impl IntoIterator<Item = String>,
-    ) -> Result<Self, ProcessError> {
+    ) -> Result<Option<Self>, ProcessError> {
         let (ros, rest) = RosArgs::split(args)?;
-        let cli = Cli::try_parse_from(std::iter::once(program.to_owned()).chain(rest))
-            .map_err(|e| ProcessError::Cli(e.to_string()))?;
+        let command = Cli::command()
+            .name(program)
+            .about(format!(
+                "The snn-nav {default_name} node. ROS arguments follow --ros-args, as `ros2 run` passes them."
+            ))
+            .after_help(ros_help(default_name));
+        let matches = match command
+            .try_get_matches_from(std::iter::once(program.to_owned()).chain(rest))
+        {
+            Ok(m) => m,
+            Err(e)
+                if matches!(
+                    e.kind(),
+                    clap::error::ErrorKind::DisplayHelp | clap::error::ErrorKind::DisplayVersion
+                ) =>
+            {
+                print!("{e}");
+                return Ok(None);
+            }
+            Err(e) => {
+                let text = e.to_string();
+                let text = text.strip_prefix("error: ").unwrap_or(&text);
+                return Err(ProcessError::Cli(text.trim_end().to_owned()));
+            }
+        };
+        let cli = Cli::from_arg_matches(&matches).map_err(|e| ProcessError::Cli(e.to_string()))?;
         crate::logging::init(ros.log_level.as_deref());
         let scope = match &cli.dds_interfaces {
             Some(s) => DdsScope::parse(s)?,
             None => DdsScope::from_env()?,
         };
-        Ok(Self {
+        Ok(Some(Self {
             namespace: ros.namespace.clone().unwrap_or_else(|| "/".into()),
             name: ros.node_name.clone().unwrap_or_else(|| default_name.into()),
             domain: domain_id_from_env()?,
             scope,
             ros,
-        })
+        }))
     }
 
     /// A runtime for the node: two worker threads, timers and I/O.
@@ -82,5 +110,37 @@ impl NodeProcess {
             .worker_threads(2)
             .enable_all()
             .build()?)
+    }
+}
+
+/// What `--help` says after the program's own options: the ROS arguments
+/// and where the node's parameters are documented.
+fn ros_help(node: &str) -> String {
+    format!(
+        "ROS arguments (after --ros-args, up to -- or the end):
+  -r, --remap FROM:=TO       remap a topic or service name; __ns:=/robot1 sets the
+                             namespace, __node:=NAME the node's name
+  -p, --param NAME:=VALUE    set a parameter (dotted names: decoding.turn_gain:=25.0)
+  --params-file FILE         a ROS 2 parameter file (YAML, `{node}:` or `/**:` sections)
+  --log-level [NAME:=]LEVEL  debug, info, warn, error or fatal, for the node or a logger
+  -e, --enclave PATH         the DDS Security enclave (with ROS_SECURITY_ENABLE=true)
+
+Parameters: `snn-nav params {node}` lists them with types, units and ranges
+(also docs/parameters.md); the shipped defaults are config/{node}.yaml.
+Environment: ROS_DOMAIN_ID (default 0), SNN_NAV_DDS_INTERFACES (default loopback),
+ROS_SECURITY_ENABLE, ROS_SECURITY_STRATEGY, ROS_SECURITY_KEYSTORE.
+"
+    )
+}
+
+/// The exit code of a node process's result, after printing an error as
+/// `PROGRAM: error: ...` with its causes (never a backtrace).
+pub fn exit_code(program: &str, result: anyhow::Result<()>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{program}: error: {e:#}");
+            ExitCode::FAILURE
+        }
     }
 }

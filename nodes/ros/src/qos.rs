@@ -23,6 +23,17 @@ pub fn sensor_data() -> QosProfile {
     QosProfile::subscription_default().history(History::KeepLast { depth: 5 })
 }
 
+/// Sensor data with a chosen reliability and depth, volatile (a robot
+/// driver's publishers come in both reliabilities and depths 1 to 10).
+pub fn sensor_data_with(reliable: bool, depth: usize) -> QosProfile {
+    let q = QosProfile::subscription_default().history(History::KeepLast { depth });
+    if reliable {
+        q.reliability_reliable(WhenFull::Wait(Duration::from_secs(1)))
+    } else {
+        q
+    }
+}
+
 /// Reliable, volatile, keep last 100; a full send window waits up to 1 s.
 pub fn reliable() -> QosProfile {
     QosProfile::publisher_default()

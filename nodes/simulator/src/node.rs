@@ -2,8 +2,8 @@
 //!
 //! | topic (relative, remappable) | type | QoS | |
 //! |---|---|---|---|
-//! | `ultrasonic/left`, `ultrasonic/right` | `sensor_msgs/msg/Range` | sensor data | published |
-//! | `colour/left`, `colour/right` | `snn_nav_msgs/msg/ColourReading` | sensor data | published |
+//! | `ultrasonic/left`, `ultrasonic/right` | `sensor_msgs/msg/Range` (Jazzy layout, or Humble's: `range_layout`) | `sensor_qos` (best effort) | published |
+//! | `colour/left`, `colour/right` | `snn_nav_msgs/msg/ColourReading` | `sensor_qos` (best effort) | published |
 //! | `odom` | `nav_msgs/msg/Odometry` (ground truth) | sensor data | published |
 //! | `/clock` | `rosgraph_msgs/msg/Clock` | clock | published |
 //! | `reward` | `snn_nav_msgs/msg/Reward` (from ground truth) | reliable | published |
@@ -24,7 +24,7 @@ use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{ColourReading, EpisodeEvent, Reward};
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_msgs::rosgraph_msgs::Clock;
-use snn_nav_msgs::sensor_msgs::Range;
+use snn_nav_msgs::sensor_msgs::{Range, RangeHumble};
 use snn_nav_msgs::std_msgs::Float64MultiArray;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
@@ -33,11 +33,11 @@ use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
 use snn_nav_wire::commands::{self, BadCommand};
 use snn_nav_wire::{episode, odometry, reward, sensors};
-use snn_nav_world::{LEFT, RIGHT, ScenarioSet};
+use snn_nav_world::{LEFT, Outcome, RIGHT, ScenarioSet};
 use tokio::sync::mpsc;
 use tracing::{info, warn};
 
-use snn_nav_config::{CmdVelType, SimulatorParams, TimeMode};
+use snn_nav_config::{CmdVelType, RangeLayout, SimulatorParams, TimeMode};
 
 /// Why the node stopped with an error.
 #[derive(Debug, thiserror::Error)]
@@ -133,8 +133,30 @@ pub struct SimulatorSummary {
     pub refused: u64,
     /// Lockstep frames re-sent after a timeout.
     pub resends: u64,
-    /// Episodes ended.
+    /// Episodes ended (with an outcome).
     pub episodes: u64,
+    /// Of those, reached the target.
+    pub reached: u64,
+    /// Of those, collided.
+    pub collided: u64,
+    /// Of those, timed out.
+    pub timed_out: u64,
+}
+
+impl std::fmt::Display for SimulatorSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} episodes: {} reached, {} collided, {} timed out ({} frames, {} commands, {} refused)",
+            self.episodes,
+            self.reached,
+            self.collided,
+            self.timed_out,
+            self.frames,
+            self.commands,
+            self.refused
+        )
+    }
 }
 
 enum Incoming {
@@ -149,8 +171,25 @@ enum Incoming {
     },
 }
 
+/// The ultrasonic publishers, in the `Range` layout chosen.
+enum RangePubs {
+    /// Jazzy's layout.
+    Jazzy([Publisher<Range>; 2]),
+    /// Humble's layout (no `variance`).
+    Humble([Publisher<RangeHumble>; 2]),
+}
+
+impl RangePubs {
+    fn send(&self, side: usize, m: Range) -> Result<(), snn_nav_ros::PublishError> {
+        match self {
+            Self::Jazzy(p) => p[side].send("ultrasonic", m),
+            Self::Humble(p) => p[side].send("ultrasonic", RangeHumble::from(&m)),
+        }
+    }
+}
+
 struct Pubs {
-    us: [Publisher<Range>; 2],
+    us: RangePubs,
     colour: [Publisher<ColourReading>; 2],
     odom: Publisher<Odometry>,
     clock: Publisher<Clock>,
@@ -172,6 +211,7 @@ pub struct SimulatorNode {
     summary: SimulatorSummary,
     active: bool,
     status: tokio::sync::watch::Sender<SimulatorStatus>,
+    exit_when_done: bool,
 }
 
 fn read_scenarios(path: &str) -> Result<ScenarioSet, SimulatorError> {
@@ -197,12 +237,19 @@ impl SimulatorNode {
         params: SimulatorParams,
     ) -> Result<(Self, SimulatorHandle), SimulatorError> {
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
-        let sensor = qos::sensor_data();
-        let pubs = Pubs {
-            us: [
+        let sensor = snn_nav_wire::inputs::sensor_qos(&params.sensor_qos);
+        let us = match params.range_layout {
+            RangeLayout::Jazzy => RangePubs::Jazzy([
                 node.publisher("ultrasonic/left", Range::type_name(), sensor.clone())?,
                 node.publisher("ultrasonic/right", Range::type_name(), sensor.clone())?,
-            ],
+            ]),
+            RangeLayout::Humble => RangePubs::Humble([
+                node.publisher("ultrasonic/left", RangeHumble::type_name(), sensor.clone())?,
+                node.publisher("ultrasonic/right", RangeHumble::type_name(), sensor.clone())?,
+            ]),
+        };
+        let pubs = Pubs {
+            us,
             colour: [
                 node.publisher("colour/left", ColourReading::type_name(), sensor.clone())?,
                 node.publisher("colour/right", ColourReading::type_name(), sensor.clone())?,
@@ -288,6 +335,7 @@ impl SimulatorNode {
                 summary: SimulatorSummary::default(),
                 active,
                 status,
+                exit_when_done: false,
             },
             SimulatorHandle {
                 tx: ctl_tx,
@@ -304,7 +352,7 @@ impl SimulatorNode {
     /// Runs until [`Control::Shutdown`] (or the handle is dropped).
     pub async fn run(mut self) -> Result<SimulatorSummary, SimulatorError> {
         info!(
-            node = %format!("{}/{}", self.node.namespace(), self.node.name()),
+            node = %snn_nav_ros::names::fully_qualified(self.node.namespace(), self.node.name()),
             mode = ?self.params.time_mode,
             "simulator running"
         );
@@ -340,6 +388,14 @@ impl SimulatorNode {
             }
             Some(Control::Shutdown) | None => Ok(false),
         }
+    }
+
+    /// Stops when the episode sequence is over (`episodes.count` reached)
+    /// instead of waiting for the next `Begin`: a node run by hand ends
+    /// there; one run by the launcher waits for its next phase.
+    pub fn exit_when_done(mut self, yes: bool) -> Self {
+        self.exit_when_done = yes;
+        self
     }
 
     fn set_idle(&mut self) {
@@ -383,8 +439,8 @@ impl SimulatorNode {
         for side in [LEFT, RIGHT] {
             // A lost message (fault injection) is simply not published.
             if !f.lost[side] {
-                self.pubs.us[side].send(
-                    "ultrasonic",
+                self.pubs.us.send(
+                    side,
                     sensors::range_message(
                         ns,
                         us_frames[side],
@@ -424,6 +480,11 @@ impl SimulatorNode {
         } = e
         {
             self.summary.episodes += 1;
+            match outcome {
+                Outcome::Reached => self.summary.reached += 1,
+                Outcome::Collided => self.summary.collided += 1,
+                Outcome::TimedOut => self.summary.timed_out += 1,
+            }
             info!(
                 phase = %self.phase,
                 episode,
@@ -505,6 +566,9 @@ impl SimulatorNode {
             while self.incoming.try_recv().is_ok() {}
             let Some(frame) = self.publish_current()? else {
                 self.set_idle();
+                if self.exit_when_done {
+                    return Ok(());
+                }
                 continue;
             };
             let mut waited = Instant::now();
@@ -574,6 +638,9 @@ impl SimulatorNode {
                     self.apply(cmd)?;
                     if self.publish_current()?.is_none() {
                         self.set_idle();
+                        if self.exit_when_done {
+                            return Ok(());
+                        }
                     }
                 }
                 m = self.incoming.recv() => {

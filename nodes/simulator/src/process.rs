@@ -9,9 +9,11 @@ use snn_nav_config::SimulatorParams;
 use crate::{Control, SimulatorNode};
 
 /// Runs the node with command-line `args` (without the program name) until
-/// SIGINT or SIGTERM.
+/// SIGINT or SIGTERM, or until its `episodes.count` episodes are done.
 pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
-    let p = NodeProcess::from_args("snn-nav-simulator", "simulator", args)?;
+    let Some(p) = NodeProcess::from_args("snn-nav-simulator", "simulator", args)? else {
+        return Ok(());
+    };
     let params = snn_nav_config::load::<SimulatorParams>(
         &p.namespace,
         &p.name,
@@ -22,12 +24,13 @@ pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
         let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
         let (node, handle) =
             SimulatorNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
+        let node = node.exit_when_done(true);
         tokio::spawn(async move {
             snn_nav_ros::signals::shutdown().await;
             handle.send(Control::Shutdown);
         });
         let summary = node.run().await.context("simulator")?;
-        tracing::info!(?summary, "simulator stopped");
+        tracing::info!("simulator stopped: {summary}");
         anyhow::Ok(())
     })
 }

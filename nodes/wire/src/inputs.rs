@@ -3,6 +3,7 @@
 //! effort, which matches best-effort and reliable writers alike).
 
 use snn_nav_brain::{ColourSample, SensorInput};
+use snn_nav_config::{Reliability, SensorQos};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::ColourReading;
 use snn_nav_msgs::sensor_msgs::Range;
@@ -45,19 +46,27 @@ pub struct Dropped {
     pub why: String,
 }
 
-/// Subscribes `node` to the four sensor topics; every message becomes
-/// `wrap(Ok(part))` or `wrap(Err(dropped))` on `tx` (a full queue drops
-/// it rather than stall DDS). Must be called inside a tokio runtime.
+/// The ROS 2 QoS profile of a [`SensorQos`].
+pub fn sensor_qos(q: &SensorQos) -> ros2_client::QosProfile {
+    let depth = usize::try_from(q.depth).unwrap_or(usize::MAX);
+    qos::sensor_data_with(q.reliability == Reliability::Reliable, depth)
+}
+
+/// Subscribes `node` to the four sensor topics with `qos`; every message
+/// becomes `wrap(Ok(part))` or `wrap(Err(dropped))` on `tx` (a full queue
+/// drops it rather than stall DDS). `Range` is read in the Jazzy and the
+/// Humble layout. Must be called inside a tokio runtime.
 pub fn subscribe_sensors<M, F>(
     node: &mut RosNode,
     tx: &mpsc::Sender<M>,
+    qos: &SensorQos,
     wrap: F,
 ) -> Result<(), NodeError>
 where
     M: Send + 'static,
     F: Fn(Result<SensorPart, Dropped>) -> M + Clone + Send + 'static,
 {
-    let qos = qos::sensor_data();
+    let qos = sensor_qos(qos);
     for (slot, &topic) in SENSOR_TOPICS.iter().enumerate().take(2) {
         let sub = node.subscription::<Range>(topic, Range::type_name(), qos.clone())?;
         let wrap = wrap.clone();

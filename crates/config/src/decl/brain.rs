@@ -91,6 +91,33 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "Spike raster recorded at each phase start for the figures, in simulated time (0: none)",
     )
     .constraints(">= 0"),
+    D::new(
+        "cmd_vel_type",
+        T::String,
+        "",
+        "Message type published on cmd_vel: twist (geometry_msgs/msg/Twist: e-puck, TurtleBot3 Humble drivers) or twist_stamped (TwistStamped, stamped with the sensor frame it answers: Jazzy's diff_drive_controller)",
+    )
+    .constraints("one of: twist, twist_stamped"),
+    D::new(
+        "base_frame",
+        T::String,
+        "",
+        "Frame id of a TwistStamped command (the robot's body frame, REP-105)",
+    ),
+    D::new(
+        "sensor_qos.reliability",
+        T::String,
+        "",
+        "Reliability of the sensor topics: best_effort matches every writer, reliable matches only reliable writers",
+    )
+    .constraints("one of: best_effort, reliable"),
+    D::new(
+        "sensor_qos.depth",
+        T::Integer,
+        "",
+        "History depth (keep last) of the sensor topics",
+    )
+    .range(1.0, 10000.0),
     // --- Groups ------------------------------------------------------------
     D::new(
         "groups.target_left",

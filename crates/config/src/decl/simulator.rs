@@ -139,6 +139,27 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints("one of: twist, twist_stamped"),
     D::new(
+        "range_layout",
+        T::String,
+        "",
+        "Layout of the published sensor_msgs/msg/Range: jazzy (with variance) or humble (without, as a driver built on Humble publishes it)",
+    )
+    .constraints("one of: jazzy, humble"),
+    D::new(
+        "sensor_qos.reliability",
+        T::String,
+        "",
+        "Reliability of the published sensor topics (ultrasonic, colour, odom): best_effort as rclcpp's SensorDataQoS, or reliable",
+    )
+    .constraints("one of: best_effort, reliable"),
+    D::new(
+        "sensor_qos.depth",
+        T::Integer,
+        "",
+        "History depth (keep last) of the published sensor topics",
+    )
+    .range(1.0, 10000.0),
+    D::new(
         "publish_clock",
         T::Bool,
         "",

@@ -1,0 +1,97 @@
+//! The node binaries as a ROS 2 user meets them: `--help` and `--version`
+//! succeed and say where the ROS arguments and parameters are documented;
+//! a bad argument fails with one line naming it; the simulator run by hand
+//! with `episodes.count` ends by itself after those episodes, with a summary
+//! line, and exits 0.
+
+use std::process::Command;
+use std::time::Duration;
+
+use snn_nav_testkit::Running;
+
+const DOMAIN: u16 = 53;
+
+fn node(which: &str) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_snn-nav"));
+    c.args(["node", which])
+        .env("ROS_DOMAIN_ID", DOMAIN.to_string())
+        .env_remove("RUST_LOG")
+        .env_remove("SNN_NAV_DDS_INTERFACES")
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    c
+}
+
+#[test]
+fn help_and_version_exit_0_and_name_the_ros_arguments() {
+    for which in ["simulator", "brain", "reward"] {
+        let out = node(which).arg("--help").output().unwrap();
+        assert!(out.status.success(), "{which} --help: {:?}", out.status);
+        let text = String::from_utf8_lossy(&out.stdout);
+        for needle in [
+            "--ros-args",
+            "-r, --remap",
+            "-p, --param",
+            "--params-file",
+            "--log-level",
+            "--enclave",
+            &format!("snn-nav params {which}"),
+            &format!("config/{which}.yaml"),
+        ] {
+            assert!(
+                text.contains(needle),
+                "{which} --help lacks {needle:?}:\n{text}"
+            );
+        }
+        let out = node(which).arg("--version").output().unwrap();
+        assert!(out.status.success());
+        assert!(String::from_utf8_lossy(&out.stdout).contains(env!("CARGO_PKG_VERSION")));
+    }
+}
+
+#[test]
+fn a_bad_argument_is_one_error_line_naming_it() {
+    let out = node("brain").arg("--bogus").output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.starts_with("snn-nav: error: unexpected argument '--bogus'"),
+        "{err}"
+    );
+    assert!(!err.contains("error: error"), "{err}");
+    assert!(!err.contains("backtrace"), "{err}");
+    let out = node("simulator")
+        .args(["--ros-args", "-p", "realtime_factr:=2.0"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("realtime_factr"), "{err}");
+}
+
+#[test]
+fn simulator_ends_after_its_episodes_with_a_summary() {
+    // Realtime at 20x, no brain: the watchdog keeps the robot still and
+    // both 1 s episodes time out.
+    let mut cmd = node("simulator");
+    cmd.args([
+        "--ros-args",
+        "-p",
+        "time_mode:=realtime",
+        "-p",
+        "realtime_factor:=20.0",
+        "-p",
+        "episodes.count:=2",
+        "-p",
+        "world.episode.timeout:=1.0",
+    ]);
+    let mut run = Running::spawn("simulator", cmd, Duration::from_secs(60));
+    let out = run.wait();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}\n{err}", out.status);
+    assert!(
+        err.contains("2 episodes: 0 reached, 0 collided, 2 timed out"),
+        "no summary line:\n{err}"
+    );
+}
