@@ -15,6 +15,7 @@
 //! | [`nav_msgs`] | `nav_msgs` | `Odometry` |
 //! | [`sensor_msgs`] | `sensor_msgs` | `Range` (Jazzy layout, with `variance`) |
 //! | [`rosgraph_msgs`] | `rosgraph_msgs` | `Clock` |
+//! | [`rcl_interfaces`] | `rcl_interfaces` | `Log` (`/rosout`) |
 //! | [`msg`] | `snn_nav_msgs` (this package) | `ColourReading`, `EpisodeEvent`, `Reward`, `GroupWeights`, `SpikeCounts` |
 //!
 //! # Sources of truth
@@ -60,6 +61,7 @@ pub mod geometry_msgs;
 pub mod idl;
 pub mod msg;
 pub mod nav_msgs;
+pub mod rcl_interfaces;
 pub mod reflect;
 pub mod rosgraph_msgs;
 pub mod sensor_msgs;
@@ -148,6 +150,7 @@ macro_rules! ros_message {
         }
     };
     (@rust u8) => { u8 };
+    (@rust byte) => { u8 };
     (@rust i8) => { i8 };
     (@rust u16) => { u16 };
     (@rust i16) => { i16 };
@@ -160,6 +163,7 @@ macro_rules! ros_message {
     (@rust bool) => { bool };
     (@rust str) => { &'static str };
     (@ros u8) => { "uint8" };
+    (@ros byte) => { "byte" };
     (@ros i8) => { "int8" };
     (@ros u16) => { "uint16" };
     (@ros i16) => { "int16" };
@@ -241,6 +245,7 @@ pub fn all_types() -> Vec<TypeInfo> {
         TypeInfo::of::<nav_msgs::Odometry>(),
         TypeInfo::of::<sensor_msgs::Range>(),
         TypeInfo::of::<rosgraph_msgs::Clock>(),
+        TypeInfo::of::<rcl_interfaces::Log>(),
         TypeInfo::of::<msg::ColourReading>(),
         TypeInfo::of::<msg::EpisodeEvent>(),
         TypeInfo::of::<msg::Reward>(),
