@@ -8,6 +8,7 @@
 //! Everything between `--ros-args` and `--` (or the end) is ROS's; the rest
 //! is left for the program's own options.
 
+use crate::logging::{BadLogLevel, LogLevels};
 use crate::names::{NameError, RemapRule, validate_namespace, validate_node_name};
 
 /// Why the ROS arguments could not be parsed.
@@ -27,6 +28,9 @@ pub enum ArgsError {
     /// A remap rule or name is invalid.
     #[error("--ros-args: {0}")]
     Name(#[from] NameError),
+    /// A `--log-level` value is not a level or `NAME:=LEVEL`.
+    #[error("--ros-args: {0}")]
+    LogLevel(BadLogLevel),
 }
 
 /// The ROS part of a command line.
@@ -42,8 +46,9 @@ pub struct RosArgs {
     pub params: Vec<String>,
     /// `--params-file path`, in order.
     pub params_files: Vec<String>,
-    /// `--log-level level` (handed to tracing's filter).
-    pub log_level: Option<String>,
+    /// `--log-level LEVEL` and `--log-level NAME:=LEVEL`, as rcl takes
+    /// them (see [`crate::logging`]).
+    pub log_levels: LogLevels,
 }
 
 impl RosArgs {
@@ -73,7 +78,10 @@ impl RosArgs {
                 "-r" | "--remap" => ros.add_remap(&value(&a)?)?,
                 "-p" | "--param" => ros.params.push(value(&a)?),
                 "--params-file" => ros.params_files.push(value(&a)?),
-                "--log-level" => ros.log_level = Some(value(&a)?),
+                "--log-level" => ros
+                    .log_levels
+                    .add(&value(&a)?)
+                    .map_err(ArgsError::LogLevel)?,
                 _ => return Err(ArgsError::Unknown(a)),
             }
         }
@@ -147,5 +155,36 @@ mod tests {
             .to_string();
         assert!(e.contains("-p needs a value"), "{e}");
         assert!(RosArgs::split(s(&["--ros-args", "-r", "__ns:=/bad//ns"])).is_err());
+        let e = RosArgs::split(s(&["--ros-args", "--log-level", "loud"]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"loud\""), "{e}");
+        let e = RosArgs::split(s(&["--ros-args", "--log-level", "rustdds:=chatty"]))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\"rustdds:=chatty\""), "{e}");
+    }
+
+    #[test]
+    fn log_levels_as_rcl_takes_them() {
+        use crate::logging::Severity;
+        let (ros, _) = RosArgs::split(s(&[
+            "--ros-args",
+            "--log-level",
+            "DEBUG",
+            "--log-level",
+            "rustdds:=Warn",
+            "--log-level",
+            "robot1.brain:=error",
+        ]))
+        .unwrap();
+        assert_eq!(ros.log_levels.default, Some(Severity::Debug));
+        assert_eq!(
+            ros.log_levels.loggers,
+            vec![
+                ("rustdds".to_owned(), Severity::Warn),
+                ("robot1.brain".to_owned(), Severity::Error),
+            ]
+        );
     }
 }

@@ -124,10 +124,12 @@ pub fn context(domain: u16, scope: &DdsScope) -> Result<Context, DdsError> {
     if let Some(addrs) = scope.addresses() {
         builder = builder.with_only_networks(addrs);
     }
+    let building = crate::logging::ParticipantBuild::start();
     let dp = builder.build().map_err(|e| DdsError::Create {
         domain,
         message: e.to_string(),
     })?;
+    building.built(&dp);
     Context::from_domain_participant(dp).map_err(|e| DdsError::Create {
         domain,
         message: e.to_string(),

@@ -12,6 +12,8 @@
 //!   their ROS names, resolved and remapped.
 //! - [`security`]: DDS Security with SROS2 enclaves (`ROS_SECURITY_*`),
 //!   still limited to the participant's scope.
+//! - [`logging`]: the console as rcl's (`[INFO] [sec.nsec] [node]: ...`),
+//!   `--log-level`, and [`rosout`]: the node's records on `/rosout`.
 
 pub mod args;
 pub mod dds;
@@ -22,6 +24,7 @@ pub mod process;
 pub mod publish;
 pub mod qos;
 pub mod reader;
+pub mod rosout;
 pub mod security;
 pub mod signals;
 pub mod throttle;

@@ -9,7 +9,7 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 
 use crate::names::{
-    NameError, RemapRule, resolve_remapped, validate_namespace, validate_node_name,
+    NameError, RemapRule, fully_qualified, resolve_remapped, validate_namespace, validate_node_name,
 };
 
 /// Why a node, publisher or subscription could not be created.
@@ -29,7 +29,15 @@ pub enum NodeError {
 }
 
 /// A node with its namespace and remap rules.
+///
+/// ros2-client's own `/rosout` writer is always disabled
+/// (`NodeOptions::enable_rosout(false)`, see [`crate::rosout`]); the node
+/// that a [`NodeProcess`](crate::process::NodeProcess) was started for
+/// publishes the process's log records on `/rosout` instead.
 pub struct RosNode {
+    // Declared first, so dropped first: the `/rosout` writer goes before
+    // the node.
+    _rosout: Option<crate::rosout::Attachment>,
     node: Node,
     namespace: String,
     name: String,
@@ -51,13 +59,19 @@ impl RosNode {
             what: format!("node name {namespace}/{name}"),
             message: format!("{e:?}"),
         })?;
-        let node = ctx
-            .new_node(node_name, options)
+        let mut node = ctx
+            .new_node(node_name, options.enable_rosout(false))
             .map_err(|e| NodeError::Create {
                 what: format!("node {name}"),
                 message: format!("{e:?}"),
             })?;
+        let rosout = crate::rosout::attach(ctx, &mut node, &fully_qualified(namespace, name))
+            .map_err(|message| NodeError::Create {
+                what: format!("{} writer of node {name}", crate::rosout::TOPIC),
+                message,
+            })?;
         Ok(Self {
+            _rosout: rosout,
             node,
             namespace: namespace.to_owned(),
             name: name.to_owned(),

@@ -3,6 +3,7 @@
 //! logging, the DDS domain and scope, and a runtime.
 
 use clap::Parser;
+use ros2_client::Context;
 
 use crate::args::{ArgsError, RosArgs};
 use crate::dds::{DdsError, DdsScope, domain_id_from_env};
@@ -53,7 +54,10 @@ pub struct NodeProcess {
 
 impl NodeProcess {
     /// Parses `args` (without the program name) for the node whose default
-    /// name is `default_name`, and starts logging.
+    /// name is `default_name`, and starts logging: the console as rcl's,
+    /// levels from `--log-level` (or `RUST_LOG`), the node's records also
+    /// on `/rosout` once its [`RosNode`](crate::RosNode) exists (see
+    /// [`crate::logging`]).
     pub fn from_args(
         program: &str,
         default_name: &str,
@@ -62,18 +66,40 @@ impl NodeProcess {
         let (ros, rest) = RosArgs::split(args)?;
         let cli = Cli::try_parse_from(std::iter::once(program.to_owned()).chain(rest))
             .map_err(|e| ProcessError::Cli(e.to_string()))?;
-        crate::logging::init(ros.log_level.as_deref());
+        let namespace = ros.namespace.clone().unwrap_or_else(|| "/".into());
+        let name = ros.node_name.clone().unwrap_or_else(|| default_name.into());
+        crate::logging::init(&namespace, &name, &ros.log_levels);
         let scope = match &cli.dds_interfaces {
             Some(s) => DdsScope::parse(s)?,
             None => DdsScope::from_env()?,
         };
         Ok(Self {
-            namespace: ros.namespace.clone().unwrap_or_else(|| "/".into()),
-            name: ros.node_name.clone().unwrap_or_else(|| default_name.into()),
+            namespace,
+            name,
             domain: domain_id_from_env()?,
             scope,
             ros,
         })
+    }
+
+    /// Runs a node: `node` gets a ROS 2 context on the process's domain and
+    /// scope (and the process's settings) and runs on a fresh
+    /// [`runtime`](Self::runtime). The runtime, with every task the node
+    /// spawned and the subscriptions they hold, ends before the DDS
+    /// participant does, so that rustdds removes those readers cleanly
+    /// (else it logs `Cannot remove Reader ...` errors at every exit).
+    pub fn run<T, E, F, Fut>(self, node: F) -> Result<T, E>
+    where
+        F: FnOnce(Context, Self) -> Fut,
+        Fut: Future<Output = Result<T, E>>,
+        E: From<ProcessError>,
+    {
+        let rt = Self::runtime()?;
+        let ctx = crate::dds::context(self.domain, &self.scope).map_err(ProcessError::from)?;
+        let out = rt.block_on(node(ctx.clone(), self));
+        drop(rt);
+        drop(ctx);
+        out
     }
 
     /// A runtime for the node: two worker threads, timers and I/O.

@@ -554,10 +554,13 @@ pub fn secure_participant(
     builder = builder.builtin_security(
         DomainParticipantSecurityConfigFiles::with_ros_default_names(dir, String::new()),
     );
-    builder.build().map_err(|e| SecurityError::Refused {
+    let building = crate::logging::ParticipantBuild::start();
+    let dp = builder.build().map_err(|e| SecurityError::Refused {
         dir: dir.to_owned(),
         message: e.to_string(),
-    })
+    })?;
+    building.built(&dp);
+    Ok(dp)
 }
 
 /// A ROS 2 context on `domain`, limited to `scope`, secured as `opts` say
