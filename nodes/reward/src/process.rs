@@ -17,8 +17,7 @@ pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
         &p.ros.params_files,
         &p.ros.params,
     )?;
-    NodeProcess::runtime()?.block_on(async move {
-        let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
+    p.run(|ctx, p| async move {
         let node = RewardNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
         node.run(snn_nav_ros::signals::shutdown()).await?;
         anyhow::Ok(())

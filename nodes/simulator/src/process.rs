@@ -18,8 +18,7 @@ pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
         &p.ros.params_files,
         &p.ros.params,
     )?;
-    NodeProcess::runtime()?.block_on(async move {
-        let ctx = snn_nav_ros::dds::context(p.domain, &p.scope)?;
+    p.run(|ctx, p| async move {
         let (node, handle) =
             SimulatorNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
         tokio::spawn(async move {
