@@ -15,6 +15,7 @@
 //! | [`nav_msgs`] | `nav_msgs` | `Odometry` |
 //! | [`sensor_msgs`] | `sensor_msgs` | `Range` (Jazzy layout, with `variance`) |
 //! | [`rosgraph_msgs`] | `rosgraph_msgs` | `Clock` |
+//! | [`rcl_interfaces`] | `rcl_interfaces` | `Log` (`/rosout`) |
 //! | [`msg`] | `snn_nav_msgs` (this package) | `ColourReading`, `EpisodeEvent`, `Reward`, `GroupWeights`, `SpikeCounts` |
 //!
 //! # Sources of truth
@@ -60,6 +61,7 @@ pub mod builtin_interfaces;
 pub mod geometry_msgs;
 pub mod msg;
 pub mod nav_msgs;
+pub mod rcl_interfaces;
 pub mod rosgraph_msgs;
 pub mod sensor_msgs;
 pub mod std_msgs;
@@ -147,6 +149,7 @@ macro_rules! ros_message {
         }
     };
     (@rust u8) => { u8 };
+    (@rust byte) => { u8 };
     (@rust i8) => { i8 };
     (@rust u16) => { u16 };
     (@rust i16) => { i16 };
@@ -159,6 +162,7 @@ macro_rules! ros_message {
     (@rust bool) => { bool };
     (@rust str) => { &'static str };
     (@ros u8) => { "uint8" };
+    (@ros byte) => { "byte" };
     (@ros i8) => { "int8" };
     (@ros u16) => { "uint16" };
     (@ros i16) => { "int16" };

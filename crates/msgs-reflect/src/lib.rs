@@ -16,8 +16,8 @@
 
 use serde::de::DeserializeOwned;
 use snn_nav_msgs::{
-    Constant, RosMessage, builtin_interfaces, geometry_msgs, msg, nav_msgs, rosgraph_msgs,
-    sensor_msgs, std_msgs,
+    Constant, RosMessage, builtin_interfaces, geometry_msgs, msg, nav_msgs, rcl_interfaces,
+    rosgraph_msgs, sensor_msgs, std_msgs,
 };
 
 pub mod idl;
@@ -85,6 +85,7 @@ pub fn all_types() -> Vec<TypeInfo> {
         TypeInfo::of::<nav_msgs::Odometry>(),
         TypeInfo::of::<sensor_msgs::Range>(),
         TypeInfo::of::<rosgraph_msgs::Clock>(),
+        TypeInfo::of::<rcl_interfaces::Log>(),
         TypeInfo::of::<msg::ColourReading>(),
         TypeInfo::of::<msg::EpisodeEvent>(),
         TypeInfo::of::<msg::Reward>(),
