@@ -6,13 +6,13 @@ use rand::{Rng, SeedableRng};
 use crate::config::{IzhikevichParams, NetworkConfig, TraceMode};
 use crate::engine::{DenseEngine, Engine, Rule, SynapseEngine, flush};
 use crate::lazy::{LazyEngine, padded};
-use crate::neuron::population_step;
+use crate::neuron::{Cells, Input, population_step};
 use crate::observe::{
     GroupCount, GroupCounts, GroupId, GroupInfo, GroupWeight, NeuronId, PopulationId, ProjectionId,
     Raster, RasterSpike,
 };
 use crate::rng::{BLOCK, LANES, NormalStream, splitmix64};
-use crate::simd::AVec;
+use crate::simd::{AVec, per_isa};
 use crate::state::{Reader, Writer};
 use crate::{ConfigError, InputError, StateError};
 
@@ -532,20 +532,7 @@ impl Network {
     /// for the order) and returns the neurons that fired in it, population
     /// by population, ascending.
     pub fn step(&mut self) -> &[NeuronId] {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU supports the features the function enables.
-                unsafe { step_avx512(self) };
-                return &self.spikes;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports the features the function enables.
-                unsafe { step_avx2(self) };
-                return &self.spikes;
-            }
-        }
-        self.step_inner();
+        step(self);
         &self.spikes
     }
 
@@ -578,14 +565,18 @@ impl Network {
             let f = &mut fired[p];
             f.clear();
             population_step(
-                &mut pop.v,
-                &mut pop.u,
-                &pop.drive,
-                &pop.noise_mean,
-                &pop.noise_std,
-                if pop.noisy { Some(&pop.z[..n]) } else { None },
-                &mut syn[p][..n],
-                &mut traces[p][..n],
+                Cells {
+                    v: &mut pop.v,
+                    u: &mut pop.u,
+                    syn: &mut syn[p][..n],
+                    trace: &mut traces[p][..n],
+                },
+                Input {
+                    drive: &pop.drive,
+                    mean: &pop.noise_mean,
+                    std: &pop.noise_std,
+                    z: if pop.noisy { Some(&pop.z[..n]) } else { None },
+                },
                 td,
                 &pop.params,
                 &mut pop.fired_mask,
@@ -1119,14 +1110,9 @@ impl Network {
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn step_avx512(net: &mut Network) {
-    net.step_inner()
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn step_avx2(net: &mut Network) {
-    net.step_inner()
+per_isa! {
+    avx512 ["avx512f"] avx2 ["avx2"]
+    /// [`Network::step_inner`] on the best instruction set the CPU has.
+    fn step(net: &mut Network)
+    |V| { net.step_inner() }
 }

@@ -17,6 +17,8 @@
 //! of a spiking step, before the reset, as in Izhikevich's code.
 
 use crate::config::IzhikevichParams;
+use crate::engine::{FLUSH_BELOW, flush};
+use crate::simd::{Isa, V8, per_isa};
 
 /// Advances one neuron by one 1 ms step with input `i`; returns whether it
 /// spiked (after which `v = c` and `u` has been incremented by `d`).
@@ -33,254 +35,205 @@ pub fn canonical_step(v: &mut f64, u: &mut f64, i: f64, p: &IzhikevichParams) ->
     fired
 }
 
+/// A population's per-neuron state, as one step changes it (each slice at
+/// least as long as `v`).
+#[derive(Debug)]
+pub(crate) struct Cells<'a> {
+    /// Membrane potentials; their length is the population's size.
+    pub v: &'a mut [f64],
+    /// Recovery variables.
+    pub u: &'a mut [f64],
+    /// Synaptic input pending for this step; the step consumes it (sets 0).
+    pub syn: &'a mut [f64],
+    /// STDP traces, still to be decayed for the previous step.
+    pub trace: &'a mut [f64],
+}
+
+/// A population's input currents besides the synaptic ones (each slice at
+/// least as long as the population).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Input<'a> {
+    /// Constant drive per neuron.
+    pub drive: &'a [f64],
+    /// Noise mean per neuron.
+    pub mean: &'a [f64],
+    /// Noise standard deviation per neuron.
+    pub std: &'a [f64],
+    /// This step's standard normals; `None` when the population is
+    /// noiseless (then the noise current is `mean`).
+    pub z: Option<&'a [f64]>,
+}
+
 /// One population's part of a step, fused in one pass over its neurons:
 /// the previous step's trace decay `x ← flush(x × td)` (deferred to here,
 /// which is equivalent: nothing reads the traces in between), the input
 /// current `drive + syn + (mean + std × z)` (`z` only when noisy, else
 /// `drive + syn + mean`), the canonical update, and `syn ← 0`. The neurons
-/// that fired are appended to `fired` in ascending order; `mask` is scratch.
-#[allow(clippy::too_many_arguments)]
+/// that fired are appended to `fired` in ascending order; `mask` is
+/// scratch (one byte per 8 neurons at least).
 pub(crate) fn population_step(
-    v: &mut [f64],
-    u: &mut [f64],
-    drive: &[f64],
-    mean: &[f64],
-    std: &[f64],
-    z: Option<&[f64]>,
-    syn: &mut [f64],
-    trace: &mut [f64],
+    cells: Cells,
+    input: Input,
     td: f64,
     p: &IzhikevichParams,
     mask: &mut [u8],
     fired: &mut Vec<u32>,
 ) {
-    let n = v.len();
-    assert!(u.len() == n && drive.len() >= n && mean.len() >= n && std.len() >= n);
-    assert!(syn.len() >= n && trace.len() >= n && mask.len() >= n);
-    assert!(z.is_none_or(|z| z.len() >= n));
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU has AVX-512F; lengths are asserted above.
-            unsafe {
-                match z {
-                    Some(z) => pop_avx512::<true>(
-                        v, u, drive, mean, std, z, syn, trace, td, p, mask, fired,
-                    ),
-                    None => pop_avx512::<false>(
-                        v,
-                        u,
-                        drive,
-                        mean,
-                        std,
-                        &[],
-                        syn,
-                        trace,
-                        td,
-                        p,
-                        mask,
-                        fired,
-                    ),
-                }
-            }
-            return;
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2.
-            unsafe { pop_avx2(v, u, drive, mean, std, z, syn, trace, td, p, mask) };
-            collect(mask, n, fired);
-            return;
-        }
-    }
-    pop_generic(v, u, drive, mean, std, z, syn, trace, td, p, mask);
-    collect(mask, n, fired);
+    step_at_most(cells, input, td, p, mask, fired, Isa::BEST);
 }
 
-fn collect(mask: &[u8], n: usize, fired: &mut Vec<u32>) {
-    for (k, &m) in mask[..n].iter().enumerate() {
-        if m != 0 {
-            fired.push(k as u32);
+per_isa! {
+    avx512 ["avx512f"] avx2 ["avx2"]
+    /// [`population_step`] on the best instruction set the CPU has, at most
+    /// `cap`.
+    fn step_at_most(
+        cells: Cells<'_>,
+        input: Input<'_>,
+        td: f64,
+        p: &IzhikevichParams,
+        mask: &mut [u8],
+        fired: &mut Vec<u32>,
+        cap: Isa,
+    ) where at most cap;
+    |V| {
+        if input.z.is_some() {
+            step_lanes::<V, true>(cells, input, td, p, mask, fired)
+        } else {
+            step_lanes::<V, false>(cells, input, td, p, mask, fired)
         }
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-#[allow(clippy::too_many_arguments)]
-fn pop_avx2(
-    v: &mut [f64],
-    u: &mut [f64],
-    drive: &[f64],
-    mean: &[f64],
-    std: &[f64],
-    z: Option<&[f64]>,
-    syn: &mut [f64],
-    trace: &mut [f64],
-    td: f64,
-    p: &IzhikevichParams,
-    mask: &mut [u8],
-) {
-    pop_generic(v, u, drive, mean, std, z, syn, trace, td, p, mask)
+/// The constants of the update, in lanes.
+#[derive(Debug, Clone, Copy)]
+struct Consts<V> {
+    td: V,
+    flush: V,
+    k004: V,
+    k5: V,
+    k140: V,
+    half: V,
+    thirty: V,
+    a: V,
+    b: V,
+    c: V,
+    d: V,
+    zero: V,
 }
 
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn pop_generic(
-    v: &mut [f64],
-    u: &mut [f64],
-    drive: &[f64],
-    mean: &[f64],
-    std: &[f64],
-    z: Option<&[f64]>,
-    syn: &mut [f64],
-    trace: &mut [f64],
-    td: f64,
-    p: &IzhikevichParams,
-    mask: &mut [u8],
+fn at(s: &[f64], k: usize) -> &[f64; 8] {
+    s[k..k + 8].try_into().expect("8 lanes")
+}
+
+#[inline(always)]
+fn at_mut(s: &mut [f64], k: usize) -> &mut [f64; 8] {
+    (&mut s[k..k + 8]).try_into().expect("8 lanes")
+}
+
+/// The step of `G` groups of 8 neurons from neuron `k` on, their
+/// operations interleaved so that the long dependency chains overlap; the
+/// spike mask of group `(k + 8h) / 8` goes to `masks`. The same IEEE
+/// operations in the same order as [`canonical_step`] (none fused).
+#[inline(always)]
+fn groups<V: V8, const G: usize, const NOISY: bool>(
+    k0: usize,
+    s: &mut Cells,
+    input: &Input,
+    z: &[f64],
+    c: &Consts<V>,
+    masks: &mut [u8],
 ) {
-    let n = v.len();
-    let (u, drive, mean, std) = (&mut u[..n], &drive[..n], &mean[..n], &std[..n]);
-    let (syn, trace, mask) = (&mut syn[..n], &mut trace[..n], &mut mask[..n]);
-    for k in 0..n {
-        trace[k] = crate::engine::flush(trace[k] * td);
+    let mut vv = [c.zero; G];
+    let mut uu = [c.zero; G];
+    let mut i = [c.zero; G];
+    for h in 0..G {
+        let k = k0 + 8 * h;
+        let x = V::load(at(s.trace, k)).mul(c.td);
+        let tiny = x.abs().lt(c.flush);
+        V::select(tiny, c.zero, x).store(at_mut(s.trace, k));
+        let noise = if NOISY {
+            V::load(at(input.mean, k)).add(V::load(at(input.std, k)).mul(V::load(at(z, k))))
+        } else {
+            V::load(at(input.mean, k))
+        };
+        i[h] = V::load(at(input.drive, k))
+            .add(V::load(at(s.syn, k)))
+            .add(noise);
+        V::splat(0.0).store(at_mut(s.syn, k));
+        vv[h] = V::load(at(s.v, k));
+        uu[h] = V::load(at(s.u, k));
     }
-    match z {
-        Some(z) => {
-            let z = &z[..n];
-            for k in 0..n {
-                let i = drive[k] + syn[k] + (mean[k] + std[k] * z[k]);
-                syn[k] = 0.0;
-                mask[k] = canonical_step(&mut v[k], &mut u[k], i, p) as u8;
-            }
+    for _ in 0..2 {
+        for h in 0..G {
+            let q = c.k004.mul(vv[h]).mul(vv[h]);
+            let q = q.add(c.k5.mul(vv[h]));
+            let q = q.add(c.k140);
+            let q = q.sub(uu[h]);
+            let q = q.add(i[h]);
+            vv[h] = vv[h].add(c.half.mul(q));
         }
-        None => {
-            for k in 0..n {
-                let i = drive[k] + syn[k] + mean[k];
-                syn[k] = 0.0;
-                mask[k] = canonical_step(&mut v[k], &mut u[k], i, p) as u8;
-            }
-        }
+    }
+    for h in 0..G {
+        let k = k0 + 8 * h;
+        let un = uu[h].add(c.a.mul(c.b.mul(vv[h]).sub(uu[h])));
+        let f = vv[h].ge(c.thirty);
+        V::select(f, c.c, vv[h]).store(at_mut(s.v, k));
+        V::select(f, un.add(c.d), un).store(at_mut(s.u, k));
+        // No branch on the spike test here: a mispredicted one would
+        // discard the dependency chains in flight.
+        masks[k / 8] = V::bits(f);
     }
 }
 
-/// [`pop_generic`] with AVX-512 intrinsics, 8 neurons at a time: the same
-/// IEEE operations in the same order, so the same bits; the spike mask
-/// gives the fired neurons directly.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-#[allow(clippy::too_many_arguments)]
-fn pop_avx512<const NOISY: bool>(
-    v: &mut [f64],
-    u: &mut [f64],
-    drive: &[f64],
-    mean: &[f64],
-    std: &[f64],
-    z: &[f64],
-    syn: &mut [f64],
-    trace: &mut [f64],
+/// [`population_step`] on the lanes `V`: groups of 8 neurons (in pairs
+/// where the lane type has the registers, see [`V8::CHAINS`]), then the
+/// rest one by one with [`canonical_step`]; the spike masks give the fired
+/// neurons.
+#[inline(always)]
+fn step_lanes<V: V8, const NOISY: bool>(
+    mut s: Cells,
+    input: Input,
     td: f64,
     p: &IzhikevichParams,
     masks: &mut [u8],
     fired: &mut Vec<u32>,
 ) {
-    use std::arch::x86_64::*;
-    let n = v.len();
+    let n = s.v.len();
+    assert!(s.u.len() >= n && s.syn.len() >= n && s.trace.len() >= n);
+    assert!(input.drive.len() >= n && input.mean.len() >= n && input.std.len() >= n);
+    let z: &[f64] = match input.z {
+        Some(z) if NOISY => &z[..n],
+        _ => &[],
+    };
     let full = n / 8 * 8;
-    assert!(masks.len() >= full / 8);
-    let tdv = _mm512_set1_pd(td);
-    let fl = _mm512_set1_pd(crate::engine::FLUSH_BELOW);
-    let k004 = _mm512_set1_pd(0.04);
-    let k5 = _mm512_set1_pd(5.0);
-    let k140 = _mm512_set1_pd(140.0);
-    let half = _mm512_set1_pd(0.5);
-    let thirty = _mm512_set1_pd(30.0);
-    let (a, b, c, d) = (
-        _mm512_set1_pd(p.a),
-        _mm512_set1_pd(p.b),
-        _mm512_set1_pd(p.c),
-        _mm512_set1_pd(p.d),
-    );
-    let zero = _mm512_setzero_pd();
-    // Two independent groups of 8 per iteration, their operations
-    // interleaved, so that the long dependency chains overlap.
-    let pairs = full / 16 * 16;
-    // SAFETY: every offset k + h·8 + 8 ≤ full ≤ n and every slice holds at
-    // least n values (asserted by the caller; z only read when NOISY, then
-    // len ≥ n); (k + h·8) / 8 < full / 8 ≤ masks.len() (asserted).
-    unsafe {
-        let step = |k0: usize,
-                    groups: usize,
-                    masks: &mut [u8],
-                    trace: &mut [f64],
-                    syn: &mut [f64],
-                    v: &mut [f64],
-                    u: &mut [f64]| {
-            let mut vv = [zero; 2];
-            let mut uu = [zero; 2];
-            let mut i = [zero; 2];
-            for h in 0..groups {
-                let k = k0 + 8 * h;
-                let tp = trace.as_mut_ptr().add(k);
-                let x = _mm512_mul_pd(_mm512_loadu_pd(tp), tdv);
-                let tiny = _mm512_cmp_pd_mask::<_CMP_LT_OQ>(_mm512_abs_pd(x), fl);
-                _mm512_storeu_pd(tp, _mm512_mask_blend_pd(tiny, x, zero));
-                let noise = if NOISY {
-                    _mm512_add_pd(
-                        _mm512_loadu_pd(mean.as_ptr().add(k)),
-                        _mm512_mul_pd(
-                            _mm512_loadu_pd(std.as_ptr().add(k)),
-                            _mm512_loadu_pd(z.as_ptr().add(k)),
-                        ),
-                    )
-                } else {
-                    _mm512_loadu_pd(mean.as_ptr().add(k))
-                };
-                let sp = syn.as_mut_ptr().add(k);
-                i[h] = _mm512_add_pd(
-                    _mm512_add_pd(_mm512_loadu_pd(drive.as_ptr().add(k)), _mm512_loadu_pd(sp)),
-                    noise,
-                );
-                _mm512_storeu_pd(sp, zero);
-                vv[h] = _mm512_loadu_pd(v.as_ptr().add(k));
-                uu[h] = _mm512_loadu_pd(u.as_ptr().add(k));
-            }
-            for _ in 0..2 {
-                for h in 0..groups {
-                    let q = _mm512_mul_pd(_mm512_mul_pd(k004, vv[h]), vv[h]);
-                    let q = _mm512_add_pd(q, _mm512_mul_pd(k5, vv[h]));
-                    let q = _mm512_add_pd(q, k140);
-                    let q = _mm512_sub_pd(q, uu[h]);
-                    let q = _mm512_add_pd(q, i[h]);
-                    vv[h] = _mm512_add_pd(vv[h], _mm512_mul_pd(half, q));
-                }
-            }
-            for h in 0..groups {
-                let k = k0 + 8 * h;
-                let un = _mm512_add_pd(
-                    uu[h],
-                    _mm512_mul_pd(a, _mm512_sub_pd(_mm512_mul_pd(b, vv[h]), uu[h])),
-                );
-                let f = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(vv[h], thirty);
-                _mm512_storeu_pd(v.as_mut_ptr().add(k), _mm512_mask_blend_pd(f, vv[h], c));
-                _mm512_storeu_pd(
-                    u.as_mut_ptr().add(k),
-                    _mm512_mask_blend_pd(f, un, _mm512_add_pd(un, d)),
-                );
-                // No branch on the spike test here: a mispredicted one
-                // would discard the dependency chains in flight.
-                *masks.get_unchecked_mut(k / 8) = f;
-            }
-        };
-        let mut k = 0;
-        while k < pairs {
-            step(k, 2, masks, trace, syn, v, u);
+    let masks = &mut masks[..full / 8];
+    let c = Consts {
+        td: V::splat(td),
+        flush: V::splat(FLUSH_BELOW),
+        k004: V::splat(0.04),
+        k5: V::splat(5.0),
+        k140: V::splat(140.0),
+        half: V::splat(0.5),
+        thirty: V::splat(30.0),
+        a: V::splat(p.a),
+        b: V::splat(p.b),
+        c: V::splat(p.c),
+        d: V::splat(p.d),
+        zero: V::splat(0.0),
+    };
+    let mut k = 0;
+    if V::CHAINS >= 2 {
+        while k + 16 <= full {
+            groups::<V, 2, NOISY>(k, &mut s, &input, z, &c, masks);
             k += 16;
         }
-        if k < full {
-            step(k, 1, masks, trace, syn, v, u);
-        }
     }
-    for (g, &m) in masks[..full / 8].iter().enumerate() {
+    while k < full {
+        groups::<V, 1, NOISY>(k, &mut s, &input, z, &c, masks);
+        k += 8;
+    }
+    for (g, &m) in masks.iter().enumerate() {
         let mut bits = m as u32;
         while bits != 0 {
             fired.push((g * 8) as u32 + bits.trailing_zeros());
@@ -288,15 +241,15 @@ fn pop_avx512<const NOISY: bool>(
         }
     }
     for k in full..n {
-        trace[k] = crate::engine::flush(trace[k] * td);
+        s.trace[k] = flush(s.trace[k] * td);
         let noise = if NOISY {
-            mean[k] + std[k] * z[k]
+            input.mean[k] + input.std[k] * z[k]
         } else {
-            mean[k]
+            input.mean[k]
         };
-        let i = drive[k] + syn[k] + noise;
-        syn[k] = 0.0;
-        if canonical_step(&mut v[k], &mut u[k], i, p) {
+        let i = input.drive[k] + s.syn[k] + noise;
+        s.syn[k] = 0.0;
+        if canonical_step(&mut s.v[k], &mut s.u[k], i, p) {
             fired.push(k as u32);
         }
     }
@@ -306,7 +259,23 @@ fn pop_avx512<const NOISY: bool>(
 mod tests {
     use super::*;
 
-    fn run(simd: bool) -> Vec<u64> {
+    /// The step one neuron at a time, straight from the definitions.
+    fn reference_step(s: Cells, input: Input, td: f64, p: &IzhikevichParams, fired: &mut Vec<u32>) {
+        for k in 0..s.v.len() {
+            s.trace[k] = flush(s.trace[k] * td);
+            let noise = match input.z {
+                Some(z) => input.mean[k] + input.std[k] * z[k],
+                None => input.mean[k],
+            };
+            let i = input.drive[k] + s.syn[k] + noise;
+            s.syn[k] = 0.0;
+            if canonical_step(&mut s.v[k], &mut s.u[k], i, p) {
+                fired.push(k as u32);
+            }
+        }
+    }
+
+    fn run(isa: Option<Isa>) -> Vec<u64> {
         let p = IzhikevichParams::REGULAR_SPIKING;
         let n = 37;
         let mut v: Vec<f64> = (0..n).map(|k| -70.0 + k as f64).collect();
@@ -323,18 +292,21 @@ mod tests {
                 .collect();
             let mut syn: Vec<f64> = (0..n).map(|k| ((k + t) % 5) as f64).collect();
             let mut fired = Vec::new();
-            let zz = if t % 3 == 0 { None } else { Some(&z[..]) };
-            if simd {
-                population_step(
-                    &mut v, &mut u, &drive, &mean, &std, zz, &mut syn, &mut trace, 0.99, &p,
-                    &mut mask, &mut fired,
-                );
-            } else {
-                pop_generic(
-                    &mut v, &mut u, &drive, &mean, &std, zz, &mut syn, &mut trace, 0.99, &p,
-                    &mut mask,
-                );
-                collect(&mask, n, &mut fired);
+            let cells = Cells {
+                v: &mut v,
+                u: &mut u,
+                syn: &mut syn,
+                trace: &mut trace,
+            };
+            let input = Input {
+                drive: &drive,
+                mean: &mean,
+                std: &std,
+                z: if t % 3 == 0 { None } else { Some(&z[..]) },
+            };
+            match isa {
+                Some(isa) => step_at_most(cells, input, 0.99, &p, &mut mask, &mut fired, isa),
+                None => reference_step(cells, input, 0.99, &p, &mut fired),
             }
             assert!(syn.iter().all(|&s| s == 0.0));
             out.extend(fired.iter().map(|&k| k as u64 + 1000 * t as u64));
@@ -344,7 +316,14 @@ mod tests {
     }
 
     #[test]
-    fn simd_and_portable_population_steps_agree_bit_for_bit() {
-        assert_eq!(run(true), run(false));
+    fn every_instruction_set_agrees_with_the_reference_bit_for_bit() {
+        let want = run(None);
+        assert!(want.len() > 500 * 3 * 37);
+        let mut forms = vec![Isa::Portable];
+        #[cfg(target_arch = "x86_64")]
+        forms.extend([Isa::Avx2, Isa::Avx512]);
+        for isa in forms {
+            assert!(run(Some(isa)) == want, "{isa:?}");
+        }
     }
 }

@@ -38,7 +38,11 @@
 //! (`+ − × ÷ sqrt`) and integer bit manipulation are used, never fused
 //! multiply–add or the platform's libm, so the tables and the samples are
 //! the same bits on every machine, and the scalar, AVX2 and AVX-512 builds
-//! (chosen at run time with `is_x86_feature_detected!`) agree bit for bit.
+//! (chosen at run time with `is_x86_feature_detected!`) agree bit for bit:
+//! the fast path is written once, over the integer lanes of
+//! [`crate::simd`].
+
+use crate::simd::{Isa, PW8, V8, W8, per_isa};
 
 /// Independent xoshiro256++ lanes per stream.
 pub const LANES: usize = 8;
@@ -114,54 +118,52 @@ impl NormalStream {
     /// Next output of every lane (xoshiro256++).
     #[inline(always)]
     pub fn next_u64s(&mut self) -> [u64; LANES] {
-        let mut r = [0u64; LANES];
-        let [s0, s1, s2, s3] = &mut self.s;
-        for l in 0..LANES {
-            r[l] = s0[l]
-                .wrapping_add(s3[l])
-                .rotate_left(23)
-                .wrapping_add(s0[l]);
-            let t = s1[l] << 17;
-            s2[l] ^= s0[l];
-            s3[l] ^= s1[l];
-            s1[l] ^= s2[l];
-            s0[l] ^= s3[l];
-            s2[l] ^= t;
-            s3[l] = s3[l].rotate_left(45);
-        }
-        r
+        let mut s = self.s.map(PW8);
+        let r = xoshiro(&mut s);
+        self.s = s.map(|w| w.0);
+        r.0
     }
 
     /// Fills `out` with independent standard normals. `out.len()` must be a
     /// multiple of [`BLOCK`] (otherwise the tail is left untouched).
     pub fn fill(&mut self, out: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512dq")
-            {
-                // SAFETY: the CPU supports the features the function enables.
-                unsafe { fill_avx512(self, out) };
-                return;
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU supports the features the function enables.
-                unsafe { fill_avx2(self, out) };
-                return;
-            }
-        }
-        fill_generic(self, out);
+        fill(self, out, Isa::BEST);
     }
 
     /// Like [`NormalStream::fill`] but always on the portable (baseline
     /// x86-64 / any target) code path; tests compare the two.
     pub fn fill_portable(&mut self, out: &mut [f64]) {
-        fill_generic(self, out);
+        fill(self, out, Isa::Portable);
     }
 }
 
+per_isa! {
+    avx512 ["avx512f", "avx512dq"] avx2 ["avx2"]
+    /// [`NormalStream::fill`] on the best instruction set the CPU has, at
+    /// most `cap`.
+    fn fill(st: &mut NormalStream, out: &mut [f64], cap: Isa) where at most cap;
+    |V| { fill_lanes::<<V as V8>::W>(st, out) }
+}
+
+/// The generator's next 64-bit word in each lane (xoshiro256++), on the
+/// state words `s[w]` of the 8 lanes.
+#[inline(always)]
+fn xoshiro<W: W8>(s: &mut [W; 4]) -> W {
+    let [s0, s1, s2, s3] = *s;
+    let r = s0.add(s3).rotl(23).add(s0);
+    let t = s1.shl(17);
+    let s2 = s2.xor(s0);
+    let s3 = s3.xor(s1);
+    let s1 = s1.xor(s2);
+    let s0 = s0.xor(s3);
+    let s2 = s2.xor(t);
+    let s3 = s3.rotl(45);
+    *s = [s0, s1, s2, s3];
+    r
+}
+
 /// One 32-bit draw's fast candidate `±u × xs[i]` and whether it passes
-/// the fast test (portable form; the SIMD forms do the same operations).
+/// the fast test (one slot of [`fill_lanes`], for the slow path).
 #[inline(always)]
 fn candidate(h: u32, t: &Tables) -> (f64, bool) {
     let i = (h & LAYER_MASK as u32) as usize;
@@ -187,179 +189,39 @@ fn half(words: &[u64; LANES], s: usize) -> u32 {
     (words[s / 2] >> (32 * (s % 2))) as u32
 }
 
+/// The blocks of `out`, on the lanes `W`: per block, the lanes' next words
+/// (16 slots of 32 bits), each slot's layer, sign and uniform, the fast
+/// test and the candidates with table lookups, all slots at once; slots
+/// that miss the fast test then take the scalar slow path, in slot order.
 #[inline(always)]
-fn fill_generic(st: &mut NormalStream, out: &mut [f64]) {
+fn fill_lanes<W: W8>(st: &mut NormalStream, out: &mut [f64]) {
     let t = tables();
-    for chunk in out.chunks_exact_mut(BLOCK) {
-        let words = st.next_u64s();
-        let mut z = [0.0f64; BLOCK];
-        let mut miss = [false; BLOCK];
-        for s in 0..BLOCK {
-            let (x, fast) = candidate(half(&words, s), t);
-            z[s] = x;
-            miss[s] = !fast;
-        }
-        for s in 0..BLOCK {
-            if miss[s] {
-                z[s] = fix(&mut st.fix, half(&words, s), t);
+    let mut s = [
+        W::load(&st.s[0]),
+        W::load(&st.s[1]),
+        W::load(&st.s[2]),
+        W::load(&st.s[3]),
+    ];
+    let (blocks, _) = out.as_chunks_mut::<BLOCK>();
+    for block in blocks {
+        let bits = xoshiro(&mut s);
+        let layer = bits.index::<LAYERS>();
+        let u = bits.shr32(U_SHIFT);
+        let fast = u.lt_lookup(layer, &t.k);
+        u.negate_where(bits, SIGN_BIT)
+            .scale_lookup(layer, &t.xs, block);
+        if fast != 0xFFFF {
+            let mut words = [0u64; LANES];
+            bits.store(&mut words);
+            for sl in 0..BLOCK {
+                if fast & (1 << sl) == 0 {
+                    block[sl] = fix(&mut st.fix, half(&words, sl), t);
+                }
             }
         }
-        chunk.copy_from_slice(&z);
     }
-}
-
-/// [`fill_generic`] with AVX-512 intrinsics: the same integer steps,
-/// table lookups (gathers), one conversion and one multiply per slot, so
-/// the same bits; slots that miss the fast test take the same scalar
-/// slow path in the same order.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-fn fill_avx512(st: &mut NormalStream, out: &mut [f64]) {
-    use std::arch::x86_64::*;
-    let t = tables();
-    // SAFETY: the state words are arrays of 8 u64; the table indices are
-    // below 1024 = the tables' lengths; each chunk holds 16 f64.
-    unsafe {
-        let load = |w: &[u64; LANES]| _mm512_loadu_si512(w.as_ptr() as *const __m512i);
-        let store = |w: &mut [u64; LANES], v: __m512i| {
-            _mm512_storeu_si512(w.as_mut_ptr() as *mut __m512i, v)
-        };
-        let (mut s0, mut s1, mut s2, mut s3) = (
-            load(&st.s[0]),
-            load(&st.s[1]),
-            load(&st.s[2]),
-            load(&st.s[3]),
-        );
-        let layer = _mm512_set1_epi32(LAYER_MASK as i32);
-        let sign = _mm512_set1_epi32(1 << SIGN_BIT);
-        let zero = _mm512_setzero_si512();
-        for chunk in out.chunks_exact_mut(BLOCK) {
-            let bits = _mm512_add_epi64(_mm512_rol_epi64::<23>(_mm512_add_epi64(s0, s3)), s0);
-            let tt = _mm512_slli_epi64::<17>(s1);
-            s2 = _mm512_xor_si512(s2, s0);
-            s3 = _mm512_xor_si512(s3, s1);
-            s1 = _mm512_xor_si512(s1, s2);
-            s0 = _mm512_xor_si512(s0, s3);
-            s2 = _mm512_xor_si512(s2, tt);
-            s3 = _mm512_rol_epi64::<45>(s3);
-            let idx = _mm512_and_si512(bits, layer);
-            let u = _mm512_srli_epi32::<{ U_SHIFT }>(bits);
-            let neg = _mm512_test_epi32_mask(bits, sign);
-            let k = _mm512_i32gather_epi32::<4>(idx, t.k.as_ptr() as *const i32);
-            let fast = _mm512_cmplt_epu32_mask(u, k);
-            let sv = _mm512_mask_sub_epi32(u, neg, zero, u);
-            let (sv_lo, sv_hi) = (
-                _mm512_castsi512_si256(sv),
-                _mm512_extracti64x4_epi64::<1>(sv),
-            );
-            let (i_lo, i_hi) = (
-                _mm512_castsi512_si256(idx),
-                _mm512_extracti64x4_epi64::<1>(idx),
-            );
-            let xs_lo = _mm512_i32gather_pd::<8>(i_lo, t.xs.as_ptr());
-            let xs_hi = _mm512_i32gather_pd::<8>(i_hi, t.xs.as_ptr());
-            let p = chunk.as_mut_ptr();
-            _mm512_storeu_pd(p, _mm512_mul_pd(_mm512_cvtepi32_pd(sv_lo), xs_lo));
-            _mm512_storeu_pd(p.add(8), _mm512_mul_pd(_mm512_cvtepi32_pd(sv_hi), xs_hi));
-            if fast != 0xFFFF {
-                let mut words = [0u64; LANES];
-                _mm512_storeu_si512(words.as_mut_ptr() as *mut __m512i, bits);
-                for s in 0..BLOCK {
-                    if fast & (1 << s) == 0 {
-                        chunk[s] = fix(&mut st.fix, half(&words, s), t);
-                    }
-                }
-            }
-        }
-        store(&mut st.s[0], s0);
-        store(&mut st.s[1], s1);
-        store(&mut st.s[2], s2);
-        store(&mut st.s[3], s3);
-    }
-}
-
-/// [`fill_generic`] with AVX2 intrinsics (two halves of 4 lanes, 8 slots
-/// each).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn fill_avx2(st: &mut NormalStream, out: &mut [f64]) {
-    use std::arch::x86_64::*;
-    let t = tables();
-    // SAFETY: as in fill_avx512, with 4-lane halves of the 8-word arrays.
-    unsafe {
-        let ld = |w: &[u64; LANES], h: usize| {
-            _mm256_loadu_si256(w.as_ptr().add(4 * h) as *const __m256i)
-        };
-        let mut s = [[_mm256_setzero_si256(); 2]; 4];
-        for w in 0..4 {
-            for h in 0..2 {
-                s[w][h] = ld(&st.s[w], h);
-            }
-        }
-        let layer = _mm256_set1_epi32(LAYER_MASK as i32);
-        let sign = _mm256_set1_epi32(1 << SIGN_BIT);
-        let rotl = |x: __m256i, k: i32| -> __m256i {
-            // k is 23 or 45.
-            if k == 23 {
-                _mm256_or_si256(_mm256_slli_epi64::<23>(x), _mm256_srli_epi64::<41>(x))
-            } else {
-                _mm256_or_si256(_mm256_slli_epi64::<45>(x), _mm256_srli_epi64::<19>(x))
-            }
-        };
-        for chunk in out.chunks_exact_mut(BLOCK) {
-            let mut bits = [_mm256_setzero_si256(); 2];
-            let mut fast = 0u32;
-            for h in 0..2 {
-                let [s0, s1, s2, s3] = [s[0][h], s[1][h], s[2][h], s[3][h]];
-                let b = _mm256_add_epi64(rotl(_mm256_add_epi64(s0, s3), 23), s0);
-                let tt = _mm256_slli_epi64::<17>(s1);
-                let s2 = _mm256_xor_si256(s2, s0);
-                let s3 = _mm256_xor_si256(s3, s1);
-                let s1 = _mm256_xor_si256(s1, s2);
-                let s0 = _mm256_xor_si256(s0, s3);
-                let s2 = _mm256_xor_si256(s2, tt);
-                let s3 = rotl(s3, 45);
-                (s[0][h], s[1][h], s[2][h], s[3][h]) = (s0, s1, s2, s3);
-                let idx = _mm256_and_si256(b, layer);
-                let u = _mm256_srli_epi32::<{ U_SHIFT as i32 }>(b);
-                let neg = _mm256_cmpeq_epi32(_mm256_and_si256(b, sign), sign);
-                let k = _mm256_i32gather_epi32::<4>(t.k.as_ptr() as *const i32, idx);
-                // Both are below 2²¹, so the signed comparison is the unsigned one.
-                let f = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(k, u)));
-                fast |= (f as u32) << (8 * h);
-                let sv = _mm256_sub_epi32(_mm256_xor_si256(u, neg), neg);
-                let (sv_lo, sv_hi) = (
-                    _mm256_castsi256_si128(sv),
-                    _mm256_extracti128_si256::<1>(sv),
-                );
-                let (i_lo, i_hi) = (
-                    _mm256_castsi256_si128(idx),
-                    _mm256_extracti128_si256::<1>(idx),
-                );
-                let xs_lo = _mm256_i32gather_pd::<8>(t.xs.as_ptr(), i_lo);
-                let xs_hi = _mm256_i32gather_pd::<8>(t.xs.as_ptr(), i_hi);
-                let p = chunk.as_mut_ptr().add(8 * h);
-                _mm256_storeu_pd(p, _mm256_mul_pd(_mm256_cvtepi32_pd(sv_lo), xs_lo));
-                _mm256_storeu_pd(p.add(4), _mm256_mul_pd(_mm256_cvtepi32_pd(sv_hi), xs_hi));
-                bits[h] = b;
-            }
-            if fast != 0xFFFF {
-                let mut words = [0u64; LANES];
-                for h in 0..2 {
-                    _mm256_storeu_si256(words.as_mut_ptr().add(4 * h) as *mut __m256i, bits[h]);
-                }
-                for sl in 0..BLOCK {
-                    if fast & (1 << sl) == 0 {
-                        chunk[sl] = fix(&mut st.fix, half(&words, sl), t);
-                    }
-                }
-            }
-        }
-        for w in 0..4 {
-            for h in 0..2 {
-                _mm256_storeu_si256(st.s[w].as_mut_ptr().add(4 * h) as *mut __m256i, s[w][h]);
-            }
-        }
+    for (w, v) in st.s.iter_mut().zip(s) {
+        v.store(w);
     }
 }
 
@@ -744,19 +606,11 @@ mod tests {
         let mut want = x.clone();
         portable.fill_portable(&mut want);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
-        if std::arch::is_x86_feature_detected!("avx2") {
+        // (On a CPU without the features a form falls back to the next.)
+        for isa in [Isa::Avx2, Isa::Avx512] {
             let mut s = NormalStream::new(11, 2);
-            // SAFETY: AVX2 is present.
-            unsafe { fill_avx2(&mut s, &mut x) };
-            assert!(bits(&x) == bits(&want) && s == portable, "AVX2");
-        }
-        if std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512dq")
-        {
-            let mut s = NormalStream::new(11, 2);
-            // SAFETY: AVX-512F/DQ are present.
-            unsafe { fill_avx512(&mut s, &mut x) };
-            assert!(bits(&x) == bits(&want) && s == portable, "AVX-512");
+            fill(&mut s, &mut x, isa);
+            assert!(bits(&x) == bits(&want) && s == portable, "{isa:?}");
         }
     }
 

@@ -5,15 +5,23 @@
 //! so code written once over [`V8`] gives the same bits on every path.
 //!
 //! The AVX forms must only be used inside functions compiled with the
-//! matching target features (callers check the CPU at run time); the
-//! methods are `#[inline(always)]` so that they inline into those.
+//! matching target features (callers check the CPU at run time, see
+//! [`super::per_isa`]); the methods are `#[inline(always)]` so that they
+//! inline into those.
 
-#![allow(clippy::missing_safety_doc)]
+#[cfg(target_arch = "x86_64")]
+use super::u64x8::{AW2, AW5};
+use super::u64x8::{PW8, W8};
 
 /// Eight lanes of f64 and their masks.
 pub(crate) trait V8: Copy {
     /// A mask of 8 lanes.
     type M: Copy;
+    /// The integer lanes of the same instruction set.
+    type W: W8;
+    /// How many independent groups of 8 a kernel should interleave to
+    /// overlap dependency chains without running out of registers.
+    const CHAINS: usize;
     /// Loads 8 values.
     fn load(a: &[f64; 8]) -> Self;
     /// Stores 8 values.
@@ -23,6 +31,8 @@ pub(crate) trait V8: Copy {
     fn add(self, o: Self) -> Self;
     fn sub(self, o: Self) -> Self;
     fn mul(self, o: Self) -> Self;
+    /// `|self|` (clears the sign bit).
+    fn abs(self) -> Self;
     /// `self × b + c`, rounded once.
     fn fma(self, b: Self, c: Self) -> Self;
     /// `if x < lo { lo } else { x }` per lane.
@@ -41,6 +51,8 @@ pub(crate) trait V8: Copy {
     fn eq(self, o: Self) -> Self::M;
     fn and(a: Self::M, b: Self::M) -> Self::M;
     fn any(m: Self::M) -> bool;
+    /// The mask as bits: lane l at bit l.
+    fn bits(m: Self::M) -> u8;
     /// `if m { a } else { b }` per lane.
     fn select(m: Self::M, a: Self, b: Self) -> Self;
 }
@@ -70,6 +82,9 @@ impl P8 {
 
 impl V8 for P8 {
     type M = [bool; 8];
+    type W = PW8;
+    // 8 lanes take 4 SSE2 registers: interleaving spills.
+    const CHAINS: usize = 1;
     #[inline(always)]
     fn load(a: &[f64; 8]) -> Self {
         P8(*a)
@@ -93,6 +108,10 @@ impl V8 for P8 {
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
         self.map2(o, |a, b| a * b)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        P8(self.0.map(f64::abs))
     }
     #[inline(always)]
     fn fma(self, b: Self, c: Self) -> Self {
@@ -143,6 +162,14 @@ impl V8 for P8 {
         m.iter().fold(false, |a, &b| a | b)
     }
     #[inline(always)]
+    fn bits(m: [bool; 8]) -> u8 {
+        let mut r = 0;
+        for l in 0..8 {
+            r |= (m[l] as u8) << l;
+        }
+        r
+    }
+    #[inline(always)]
     fn select(m: [bool; 8], a: Self, b: Self) -> Self {
         let mut r = [0.0; 8];
         for l in 0..8 {
@@ -157,7 +184,7 @@ pub(crate) use x86::{A2, A5};
 
 #[cfg(target_arch = "x86_64")]
 mod x86 {
-    use super::V8;
+    use super::{AW2, AW5, V8};
     use std::arch::x86_64::*;
 
     /// AVX2 + FMA: two halves of 4 lanes.
@@ -169,6 +196,8 @@ mod x86 {
     // arrays of 8 f64.
     impl V8 for A2 {
         type M = (__m256d, __m256d);
+        type W = AW2;
+        const CHAINS: usize = 2;
         #[inline(always)]
         fn load(a: &[f64; 8]) -> Self {
             unsafe {
@@ -200,6 +229,16 @@ mod x86 {
         #[inline(always)]
         fn mul(self, o: Self) -> Self {
             unsafe { A2(_mm256_mul_pd(self.0, o.0), _mm256_mul_pd(self.1, o.1)) }
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            unsafe {
+                let sign = _mm256_set1_pd(-0.0);
+                A2(
+                    _mm256_andnot_pd(sign, self.0),
+                    _mm256_andnot_pd(sign, self.1),
+                )
+            }
         }
         #[inline(always)]
         fn fma(self, b: Self, c: Self) -> Self {
@@ -273,6 +312,10 @@ mod x86 {
             unsafe { _mm256_movemask_pd(_mm256_or_pd(m.0, m.1)) != 0 }
         }
         #[inline(always)]
+        fn bits(m: Self::M) -> u8 {
+            unsafe { (_mm256_movemask_pd(m.0) | (_mm256_movemask_pd(m.1) << 4)) as u8 }
+        }
+        #[inline(always)]
         fn select(m: Self::M, a: Self, b: Self) -> Self {
             unsafe {
                 A2(
@@ -292,6 +335,8 @@ mod x86 {
     // 8 f64.
     impl V8 for A5 {
         type M = __mmask8;
+        type W = AW5;
+        const CHAINS: usize = 2;
         #[inline(always)]
         fn load(a: &[f64; 8]) -> Self {
             unsafe { A5(_mm512_loadu_pd(a.as_ptr())) }
@@ -315,6 +360,10 @@ mod x86 {
         #[inline(always)]
         fn mul(self, o: Self) -> Self {
             unsafe { A5(_mm512_mul_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            unsafe { A5(_mm512_abs_pd(self.0)) }
         }
         #[inline(always)]
         fn fma(self, b: Self, c: Self) -> Self {
@@ -357,64 +406,12 @@ mod x86 {
             m != 0
         }
         #[inline(always)]
+        fn bits(m: __mmask8) -> u8 {
+            m
+        }
+        #[inline(always)]
         fn select(m: __mmask8, a: Self, b: Self) -> Self {
             unsafe { A5(_mm512_mask_blend_pd(m, b.0, a.0)) }
         }
-    }
-}
-
-/// 8 f64 on a 64-byte boundary (one cache line, one AVX-512 register).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(64))]
-struct Block([f64; 8]);
-
-/// A zero-initialised run of f64 that starts on a 64-byte boundary (so
-/// that vector loads and stores of 8 never straddle two cache lines);
-/// derefs to `[f64]` of exactly the requested length.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub(crate) struct AVec {
-    blocks: Vec<Block>,
-    len: usize,
-}
-
-impl AVec {
-    /// `len` zeros.
-    pub(crate) fn zeros(len: usize) -> AVec {
-        AVec {
-            blocks: vec![Block([0.0; 8]); len.div_ceil(8)],
-            len,
-        }
-    }
-
-    /// `len` copies of `x`.
-    pub(crate) fn filled(len: usize, x: f64) -> AVec {
-        let mut v = AVec::zeros(len);
-        v.fill(x);
-        v
-    }
-}
-
-impl From<&[f64]> for AVec {
-    fn from(s: &[f64]) -> AVec {
-        let mut v = AVec::zeros(s.len());
-        v.copy_from_slice(s);
-        v
-    }
-}
-
-impl std::ops::Deref for AVec {
-    type Target = [f64];
-    fn deref(&self) -> &[f64] {
-        // SAFETY: `Block` is `repr(C)` around `[f64; 8]` with size 64 = its
-        // alignment, so the blocks are one contiguous run of f64, of which
-        // the first `len` (≤ 8 × blocks) are exposed.
-        unsafe { std::slice::from_raw_parts(self.blocks.as_ptr() as *const f64, self.len) }
-    }
-}
-
-impl std::ops::DerefMut for AVec {
-    fn deref_mut(&mut self) -> &mut [f64] {
-        // SAFETY: as in `deref`, and `&mut self` makes the borrow unique.
-        unsafe { std::slice::from_raw_parts_mut(self.blocks.as_mut_ptr() as *mut f64, self.len) }
     }
 }
