@@ -69,6 +69,17 @@ impl Rule {
     }
 }
 
+/// One side of a projection in a step: its population's neurons that
+/// fired (ascending) and their traces before this step's spikes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Side<'a> {
+    /// Indices of the neurons that fired, ascending.
+    pub fired: &'a [u32],
+    /// Every neuron's trace (for the post side, padded with zeros to a
+    /// multiple of 8).
+    pub trace: &'a [f64],
+}
+
 /// One projection's synapses.
 pub(crate) trait SynapseEngine {
     /// The pairing of one step and the transmission of its presynaptic
@@ -77,19 +88,10 @@ pub(crate) trait SynapseEngine {
     /// x_post_j` for all j (plastic projections only); then for each pre
     /// spike i (ascending) `syn_j += gain × w_ij` with the weights as they
     /// stand (before this step's weight update). `x_pre`/`x_post` are the
-    /// traces before this step's spikes; `x_post` and `syn` are padded to
-    /// a multiple of 8 with zeros. `t` is the step's index (the engine is
-    /// called once per step, with consecutive `t`).
-    #[allow(clippy::too_many_arguments)]
-    fn pair_and_transmit(
-        &mut self,
-        t: u64,
-        pre: &[u32],
-        post: &[u32],
-        x_pre: &[f64],
-        x_post: &[f64],
-        syn: &mut [f64],
-    );
+    /// sides' traces; `syn` is padded to a multiple of 8 with zeros. `t` is
+    /// the step's index (the engine is called once per step, with
+    /// consecutive `t`).
+    fn pair_and_transmit(&mut self, t: u64, pre: Side<'_>, post: Side<'_>, syn: &mut [f64]);
     /// The weight update of a step with `t % period == 0`:
     /// `w ← clip(w + inc × e)` unless `inc` is `None` (frozen), then
     /// `e ← e × decay` in both cases; `t` is the step's index.
@@ -202,10 +204,14 @@ impl SynapseEngine for DenseEngine {
     fn pair_and_transmit(
         &mut self,
         _t: u64,
-        pre: &[u32],
-        post: &[u32],
-        x_pre: &[f64],
-        x_post: &[f64],
+        Side {
+            fired: pre,
+            trace: x_pre,
+        }: Side<'_>,
+        Side {
+            fired: post,
+            trace: x_post,
+        }: Side<'_>,
         syn: &mut [f64],
     ) {
         let np = self.n_post;
@@ -278,6 +284,10 @@ mod tests {
     use super::*;
     use crate::lazy::{LazyEngine, padded};
 
+    fn side<'a>(fired: &'a [u32], trace: &'a [f64]) -> Side<'a> {
+        Side { fired, trace }
+    }
+
     struct Lcg(u64);
     impl Lcg {
         fn next(&mut self) -> f64 {
@@ -289,20 +299,35 @@ mod tests {
         }
     }
 
-    /// Rates (Hz) per pre and post neuron as a function of time, reward
-    /// schedule and learning mode schedule.
-    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
-    fn replay(
+    /// A replayed protocol: the projection, the duration, and as
+    /// functions of time the rates (Hz) per pre and post neuron, the reward
+    /// schedule and the learning rate (`None`: frozen).
+    struct Replay<'a> {
         n_pre: usize,
         n_post: usize,
         rule: Rule,
         exists: Option<Vec<bool>>,
         ms: u64,
-        rate_pre: &dyn Fn(u64, usize) -> f64,
-        rate_post: &dyn Fn(u64, usize) -> f64,
-        reward: &dyn Fn(u64) -> f64,
-        learning: &dyn Fn(u64) -> Option<f64>,
-    ) -> f64 {
+        rate_pre: &'a dyn Fn(u64, usize) -> f64,
+        rate_post: &'a dyn Fn(u64, usize) -> f64,
+        reward: &'a dyn Fn(u64) -> f64,
+        learning: &'a dyn Fn(u64) -> Option<f64>,
+    }
+
+    /// Runs the protocol on both engines (and on the lazy one's other
+    /// instruction sets); returns the largest weight difference.
+    fn replay(protocol: Replay) -> f64 {
+        let Replay {
+            n_pre,
+            n_post,
+            rule,
+            exists,
+            ms,
+            rate_pre,
+            rate_post,
+            reward,
+            learning,
+        } = protocol;
         let mut dense = DenseEngine::new(n_pre, n_post, rule, 1.0, exists.clone());
         let mut lazy = LazyEngine::new(n_pre, n_post, rule, 1.0, exists.as_deref());
         let mut portable = lazy.clone();
@@ -332,13 +357,14 @@ mod tests {
             touches += pre.len() * n_post + post.len() * n_pre;
             sa.fill(0.0);
             sb.fill(0.0);
-            dense.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sa);
-            lazy.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sb);
+            let (p, q) = (side(&pre, &x_pre), side(&post, &x_post));
+            dense.pair_and_transmit(t, p, q, &mut sa);
+            lazy.pair_and_transmit(t, p, q, &mut sb);
             sc.fill(0.0);
-            portable.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sc);
+            portable.pair_and_transmit(t, p, q, &mut sc);
             assert!(sb.iter().zip(&sc).all(|(a, b)| a.to_bits() == b.to_bits()));
             sd.fill(0.0);
-            avx2.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sd);
+            avx2.pair_and_transmit(t, p, q, &mut sd);
             assert!(sb.iter().zip(&sd).all(|(a, b)| a.to_bits() == b.to_bits()));
             for j in 0..n_post {
                 assert!(
@@ -409,17 +435,17 @@ mod tests {
 
     #[test]
     fn benchmark_like_spikes_for_20_s() {
-        let worst = replay(
-            100,
-            200,
-            table2(0.0, 4.0),
-            None,
-            20_000,
-            &|_, _| 22.0,
-            &|_, _| 10.0,
-            &|t| if t % 1000 == 500 { 1.0 } else { 0.0 },
-            &|_| Some(1.0),
-        );
+        let worst = replay(Replay {
+            n_pre: 100,
+            n_post: 200,
+            rule: table2(0.0, 4.0),
+            exists: None,
+            ms: 20_000,
+            rate_pre: &|_, _| 22.0,
+            rate_post: &|_, _| 10.0,
+            reward: &|t| if t % 1000 == 500 { 1.0 } else { 0.0 },
+            learning: &|_| Some(1.0),
+        });
         eprintln!("largest weight difference {worst:e}");
     }
 
@@ -429,36 +455,36 @@ mod tests {
         // groups babble; rewards and punishments flip dopamine's sign; the
         // learning rate changes and learning freezes for a while; weights
         // saturate at both bounds.
-        let worst = replay(
-            100,
-            200,
-            table2(0.0, 4.0),
-            None,
-            30_000,
-            &|t, i| {
+        let worst = replay(Replay {
+            n_pre: 100,
+            n_post: 200,
+            rule: table2(0.0, 4.0),
+            exists: None,
+            ms: 30_000,
+            rate_pre: &|t, i| {
                 let g = i / 25;
                 let phase = (t / 1700 + g as u64 * 3) % 5;
                 if phase < 2 { 40.0 } else { 0.0 }
             },
-            &|t, j| {
+            rate_post: &|t, j| {
                 if (j < 100) == ((t / 2300) % 2 == 0) {
                     25.0
                 } else {
                     3.0
                 }
             },
-            &|t| match t % 1300 {
+            reward: &|t| match t % 1300 {
                 100 => 1.0,
                 700 => -1.0,
                 900 => 0.4,
                 _ => 0.0,
             },
-            &|t| match (t / 4000) % 4 {
+            learning: &|t| match (t / 4000) % 4 {
                 1 => None,
                 2 => Some(3.0),
                 _ => Some(1.0),
             },
-        );
+        });
         eprintln!("largest weight difference {worst:e}");
     }
 
@@ -466,27 +492,27 @@ mod tests {
     fn sparse_with_tight_bounds_and_odd_sizes() {
         let mut rng = Lcg(3);
         let exists: Vec<bool> = (0..37 * 53).map(|_| rng.next() < 0.4).collect();
-        replay(
-            37,
-            53,
-            table2(0.6, 1.3),
-            Some(exists),
-            20_000,
-            &|t, i| {
+        replay(Replay {
+            n_pre: 37,
+            n_post: 53,
+            rule: table2(0.6, 1.3),
+            exists: Some(exists),
+            ms: 20_000,
+            rate_pre: &|t, i| {
                 if (t / 900 + i as u64).is_multiple_of(3) {
                     60.0
                 } else {
                     5.0
                 }
             },
-            &|_, j| 10.0 + j as f64,
-            &|t| match t % 700 {
+            rate_post: &|_, j| 10.0 + j as f64,
+            reward: &|t| match t % 700 {
                 50 => 1.0,
                 400 => -1.0,
                 _ => 0.0,
             },
-            &|_| Some(2.0),
-        );
+            learning: &|_| Some(2.0),
+        });
     }
 
     /// One randomised protocol: sizes, rule, bounds, connectivity, spike
@@ -578,11 +604,12 @@ mod tests {
             for s in [&mut sa, &mut sb, &mut sc, &mut sd, &mut sg] {
                 s.fill(0.0);
             }
-            dense.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sa);
-            lazy.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sb);
-            portable.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sc);
-            avx2.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sd);
-            general.pair_and_transmit(t, &pre, &post, &x_pre, &x_post, &mut sg);
+            let (p, q) = (side(&pre, &x_pre), side(&post, &x_post));
+            dense.pair_and_transmit(t, p, q, &mut sa);
+            lazy.pair_and_transmit(t, p, q, &mut sb);
+            portable.pair_and_transmit(t, p, q, &mut sc);
+            avx2.pair_and_transmit(t, p, q, &mut sd);
+            general.pair_and_transmit(t, p, q, &mut sg);
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
             assert!(
                 bits(&sb) == bits(&sc) && bits(&sb) == bits(&sd) && bits(&sb) == bits(&sg),

@@ -4,7 +4,7 @@
 use rand::{Rng, SeedableRng};
 
 use crate::config::{IzhikevichParams, NetworkConfig, TraceMode};
-use crate::engine::{DenseEngine, Engine, Rule, SynapseEngine, flush};
+use crate::engine::{DenseEngine, Engine, Rule, Side, SynapseEngine, flush};
 use crate::lazy::{LazyEngine, padded};
 use crate::neuron::{Cells, Input, population_step};
 use crate::observe::{
@@ -597,10 +597,14 @@ impl Network {
         for pr in projs.iter_mut() {
             pr.engine.get_mut().pair_and_transmit(
                 t,
-                &fired[pr.pre],
-                &fired[pr.post],
-                &traces[pr.pre],
-                &traces[pr.post],
+                Side {
+                    fired: &fired[pr.pre],
+                    trace: &traces[pr.pre],
+                },
+                Side {
+                    fired: &fired[pr.post],
+                    trace: &traces[pr.post],
+                },
                 &mut syn[pr.post],
             );
         }

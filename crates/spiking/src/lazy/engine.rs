@@ -7,7 +7,7 @@ use super::count;
 use super::kernels::{Lanes, deliver_row, dg0_values};
 use super::view::{Cols, View};
 use super::{LANE, LEVEL_LIMIT, LazyEngine, RECORDS};
-use crate::engine::{SynapseEngine, flush};
+use crate::engine::{Side, SynapseEngine, flush};
 use crate::simd::{AVec, per_isa};
 use crate::state::Writer;
 
@@ -124,10 +124,14 @@ impl LazyEngine {
     fn pass_inner<V: Lanes>(
         &mut self,
         t: u64,
-        pre: &[u32],
-        post: &[u32],
-        x_pre: &[f64],
-        x_post: &[f64],
+        Side {
+            fired: pre,
+            trace: x_pre,
+        }: Side<'_>,
+        Side {
+            fired: post,
+            trace: x_post,
+        }: Side<'_>,
         syn: &mut [f64],
     ) {
         let plastic = self.rule.plastic;
@@ -232,29 +236,14 @@ lazy_isa! {
 
 lazy_isa! {
     /// [`LazyEngine::pass_inner`] on the best instruction set allowed.
-    fn pass(
-        e: &mut LazyEngine,
-        t: u64,
-        pre: &[u32],
-        post: &[u32],
-        x_pre: &[f64],
-        x_post: &[f64],
-        syn: &mut [f64],
-    ) where at most e.isa;
-    |V| { e.pass_inner::<V>(t, pre, post, x_pre, x_post, syn) }
+    fn pass(e: &mut LazyEngine, t: u64, pre: Side<'_>, post: Side<'_>, syn: &mut [f64])
+    where at most e.isa;
+    |V| { e.pass_inner::<V>(t, pre, post, syn) }
 }
 
 impl SynapseEngine for LazyEngine {
-    fn pair_and_transmit(
-        &mut self,
-        t: u64,
-        pre: &[u32],
-        post: &[u32],
-        x_pre: &[f64],
-        x_post: &[f64],
-        syn: &mut [f64],
-    ) {
-        if pre.is_empty() && (post.is_empty() || !self.rule.plastic) {
+    fn pair_and_transmit(&mut self, t: u64, pre: Side<'_>, post: Side<'_>, syn: &mut [f64]) {
+        if pre.fired.is_empty() && (post.fired.is_empty() || !self.rule.plastic) {
             // Still restart a window that has run out of steps, so that
             // `t − base` stays inside the tables.
             if self.rule.plastic && (self.win.restart || t - self.win.base >= self.win.len_ms) {
@@ -262,7 +251,7 @@ impl SynapseEngine for LazyEngine {
             }
             return;
         }
-        pass(self, t, pre, post, x_pre, x_post, syn);
+        pass(self, t, pre, post, syn);
     }
 
     fn update(&mut self, t: u64, inc: Option<f64>) {

@@ -17,9 +17,9 @@ pub(super) fn dg0_values(g_now: f64, rec_g: &[f64], out: &mut [f64]) {
     }
 }
 
-/// Per-row constants of a fold.
+/// Per-row constants of a fold, and what its slow path needs.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct RowSc {
+pub(super) struct RowSc<'a> {
     /// `A+ × r_i`.
     pub(super) ar: f64,
     /// `G[now]`.
@@ -31,6 +31,7 @@ pub(super) struct RowSc {
     /// The window has had only zero increments (frozen, or no dopamine):
     /// `G ≡ 0`, so every fold leaves `w` as it is, bit for bit.
     pub(super) still: bool,
+    pub(super) deep: Deep<'a>,
 }
 
 /// What the slow (exact, per-update) path of a line needs.
@@ -78,23 +79,27 @@ struct Folded<V: V8> {
     older: bool,
 }
 
-/// One line (8 synapses of a row) from the row's last touch to now,
-/// assuming a crossing in the column's last spike period at the latest
-/// (see [`Folded::older`]). `nar` is `−ar`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn fold<V: V8, const INC_POS: bool, const APOS: bool>(
-    ln: &[f64; LINE],
+/// `A+ r_i` and its negation, per lane (0 where no synapse).
+#[derive(Debug, Clone, Copy)]
+struct RowFactors<V> {
     ar: V,
     nar: V,
-    ca: V,
-    cb: V,
-    c0: V,
-    dg0: V,
+}
+
+/// One line (8 synapses of a row) from the row's last touch to now,
+/// assuming a crossing in the column's last spike period at the latest
+/// (see [`Folded::older`]).
+#[inline(always)]
+fn fold<V: V8, const INC_POS: bool, const APOS: bool>(
+    ln: &[f64; LINE],
+    RowFactors { ar, nar }: RowFactors<V>,
+    col: &ColLine,
     sc: &RowSc,
 ) -> Folded<V> {
     let (w, e0) = (V::load(part(ln, 0)), V::load(part(ln, 1)));
     let (sa, sb) = (V::load(part(ln, 2)), V::load(part(ln, 3)));
+    let (ca, cb) = (V::load(col.a), V::load(col.b));
+    let (c0, dg0) = (V::load(col.c0), V::load(col.dg0));
     let zero = V::splat(0.0);
     let dgm = V::splat(sc.dgm);
     let da = ca.sub(sa);
@@ -155,8 +160,8 @@ fn deep_fold<V: Lanes, const INC_POS: bool, const APOS: bool>(
     ar: V,
     col: usize,
     sc: &RowSc,
-    d: &Deep,
 ) -> V {
+    let d = &sc.deep;
     let (w, e0, sa) = (
         V::load(part(ln, 0)),
         V::load(part(ln, 1)),
@@ -189,7 +194,6 @@ pub(super) trait Lanes: V8 {
         ar: Self,
         col: usize,
         sc: &RowSc,
-        d: &Deep,
     ) -> Self;
 }
 
@@ -206,9 +210,8 @@ macro_rules! lanes {
                 ar: Self,
                 col: usize,
                 sc: &RowSc,
-                d: &Deep,
             ) -> Self {
-                deep_fold::<$lane, INC_POS, APOS>(ln, ar, col, sc, d)
+                deep_fold::<$lane, INC_POS, APOS>(ln, ar, col, sc)
             }
         }
     };
@@ -222,7 +225,6 @@ macro_rules! lanes {
                 ar: Self,
                 col: usize,
                 sc: &RowSc,
-                d: &Deep,
             ) -> Self {
                 $(#[target_feature(enable = $feature)])+
                 fn with_features<const INC_POS: bool, const APOS: bool>(
@@ -230,14 +232,13 @@ macro_rules! lanes {
                     ar: $lane,
                     col: usize,
                     sc: &RowSc,
-                    d: &Deep,
                 ) -> $lane {
-                    deep_fold::<$lane, INC_POS, APOS>(ln, ar, col, sc, d)
+                    deep_fold::<$lane, INC_POS, APOS>(ln, ar, col, sc)
                 }
                 // SAFETY: values of a SIMD lane type are made only inside
                 // functions compiled with its features, which `per_isa!`
                 // calls only on CPUs that have them, so this CPU has them.
-                unsafe { with_features::<INC_POS, APOS>(ln, ar, col, sc, d) }
+                unsafe { with_features::<INC_POS, APOS>(ln, ar, col, sc) }
             }
         }
     };
@@ -252,14 +253,20 @@ pub(super) fn lane8(v: &[f64], c: usize) -> &[f64; LANE] {
     v[c..c + LANE].try_into().expect("8 lanes")
 }
 
-/// `A+ r_i` and its negation per lane (0 where no synapse).
+/// The [`RowFactors`] of a line whose synapses exist where `pr` is 1.
 #[inline(always)]
-fn row_factors<V: Lanes, const MASKED: bool>(ar: f64, pr: &[f64; LANE]) -> (V, V) {
+fn row_factors<V: Lanes, const MASKED: bool>(ar: f64, pr: &[f64; LANE]) -> RowFactors<V> {
     if MASKED {
         let p = V::load(pr);
-        (V::splat(ar).mul(p), V::splat(-ar).mul(p))
+        RowFactors {
+            ar: V::splat(ar).mul(p),
+            nar: V::splat(-ar).mul(p),
+        }
     } else {
-        (V::splat(ar), V::splat(-ar))
+        RowFactors {
+            ar: V::splat(ar),
+            nar: V::splat(-ar),
+        }
     }
 }
 
@@ -268,12 +275,11 @@ fn row_factors<V: Lanes, const MASKED: bool>(ar: f64, pr: &[f64; LANE]) -> (V, V
 fn fold_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool>(
     ln: &[f64; LINE],
     pr: &[f64; LANE],
-    c: usize,
     col: &ColLine,
     sc: &RowSc,
-    deep: &Deep,
 ) -> (V, V) {
-    let (ar, nar) = row_factors::<V, MASKED>(sc.ar, pr);
+    let rf = row_factors::<V, MASKED>(sc.ar, pr);
+    let RowFactors { ar, nar } = rf;
     if sc.still {
         // G ≡ 0 in this window (a window holds increments of one sign, a
         // zero one after others restarts it): the unclipped change T and
@@ -282,9 +288,7 @@ fn fold_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool
         let da = V::load(col.a).sub(V::load(part(ln, 2)));
         return (V::load(part(ln, 0)), ar.fma(da, V::load(part(ln, 1))));
     }
-    let (ca, cb) = (V::load(col.a), V::load(col.b));
-    let (c0, dg0) = (V::load(col.c0), V::load(col.dg0));
-    let r = fold::<V, INC_POS, APOS>(ln, ar, nar, ca, cb, c0, dg0, sc);
+    let r = fold::<V, INC_POS, APOS>(ln, rf, col, sc);
     let mut w = r.w;
     if r.older {
         #[cfg(test)]
@@ -314,7 +318,7 @@ fn fold_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool
         } else {
             #[cfg(test)]
             count(1);
-            V::deep::<INC_POS, APOS>(ln, ar, c, sc, deep)
+            V::deep::<INC_POS, APOS>(ln, ar, col.c, sc)
         };
     }
     (w, r.f)
@@ -322,18 +326,15 @@ fn fold_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool
 
 /// A row touch of one line: fold, LTD, new marks, delivery.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(super) fn touch_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool>(
     ln: &mut [f64; LINE],
     pr: &[f64; LANE],
-    c: usize,
     col: &ColLine,
     sc: &RowSc,
     gain: f64,
-    deep: &Deep,
     sy: &mut [f64; LANE],
 ) {
-    let (mut w, f) = fold_line::<V, INC_POS, APOS, MASKED>(ln, pr, c, col, sc, deep);
+    let (mut w, f) = fold_line::<V, INC_POS, APOS, MASKED>(ln, pr, col, sc);
     let mut e = f.add(V::load(col.lv));
     if MASKED {
         let absent = V::load(pr).eq(V::splat(0.0));
@@ -350,17 +351,14 @@ pub(super) fn touch_line<V: Lanes, const INC_POS: bool, const APOS: bool, const 
 /// A line brought to the present without LTD: weights and eligibilities
 /// (`flush(F × D^k)`), as a full synchronisation stores them.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 pub(super) fn sync_line<V: Lanes, const INC_POS: bool, const APOS: bool, const MASKED: bool>(
     ln: &[f64; LINE],
     pr: &[f64; LANE],
-    c: usize,
     col: &ColLine,
     sc: &RowSc,
     pwk: f64,
-    deep: &Deep,
 ) -> (V, V) {
-    let (mut w, f) = fold_line::<V, INC_POS, APOS, MASKED>(ln, pr, c, col, sc, deep);
+    let (mut w, f) = fold_line::<V, INC_POS, APOS, MASKED>(ln, pr, col, sc);
     let zero = V::splat(0.0);
     let mut e = f.mul(V::splat(pwk));
     // flush: |e| < FLUSH_BELOW → 0.

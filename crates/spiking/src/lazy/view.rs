@@ -96,7 +96,7 @@ pub(super) struct View<'a> {
 
 impl View<'_> {
     #[inline(always)]
-    fn row_sc(&self, i: usize) -> RowSc {
+    fn row_sc(&self, i: usize) -> RowSc<'_> {
         let gn = self.win.g[self.win.k as usize];
         RowSc {
             ar: self.rule.a_plus * self.row_r[i],
@@ -105,17 +105,13 @@ impl View<'_> {
             w_min: self.rule.w_min,
             w_max: self.rule.w_max,
             still: self.win.still(),
-        }
-    }
-
-    #[inline(always)]
-    fn deep(&self, i: usize) -> Deep<'_> {
-        Deep {
-            hist: &self.win.hist,
-            g: &self.win.g,
-            npad: self.npad,
-            m: self.row_m[i] as usize,
-            n: self.win.k as usize,
+            deep: Deep {
+                hist: &self.win.hist,
+                g: &self.win.g,
+                npad: self.npad,
+                m: self.row_m[i] as usize,
+                n: self.win.k as usize,
+            },
         }
     }
 
@@ -138,7 +134,6 @@ impl View<'_> {
         syn: &mut [f64],
     ) {
         let sc = self.row_sc(i);
-        let deep = self.deep(i);
         let gain = self.rule.gain;
         let row = &mut lines[i * self.nb * LINE..(i + 1) * self.nb * LINE];
         let syn = &mut syn[..self.nb * LANE];
@@ -154,15 +149,14 @@ impl View<'_> {
             .zip(self.cols.lines(self.nb))
             .enumerate()
         {
-            let c = b * LANE;
             if b < full {
-                touch_line::<V, INC_POS, APOS, false>(ln, &ONE8, c, &col, &sc, gain, &deep, sy);
+                touch_line::<V, INC_POS, APOS, false>(ln, &ONE8, &col, &sc, gain, sy);
             } else {
                 let pr = match self.present {
-                    Some(p) => lane8(p, i * self.npad + c),
+                    Some(p) => lane8(p, i * self.npad + col.c),
                     None => self.tail,
                 };
-                touch_line::<V, INC_POS, APOS, true>(ln, pr, c, &col, &sc, gain, &deep, sy);
+                touch_line::<V, INC_POS, APOS, true>(ln, pr, &col, &sc, gain, sy);
             }
         }
     }
@@ -176,25 +170,19 @@ impl View<'_> {
         i: usize,
         b: usize,
         sc: &RowSc,
-        deep: &Deep,
     ) -> (V, V) {
         let pwk = self.win.pw[self.win.k as usize];
         let c = b * LANE;
         let col = self.cols.line(c);
         match self.present {
-            Some(p) => sync_line::<V, INC_POS, APOS, true>(
-                ln,
-                lane8(p, i * self.npad + c),
-                c,
-                &col,
-                sc,
-                pwk,
-                deep,
-            ),
-            None if b >= self.full_lines() => {
-                sync_line::<V, INC_POS, APOS, true>(ln, self.tail, c, &col, sc, pwk, deep)
+            Some(p) => {
+                let pr = lane8(p, i * self.npad + c);
+                sync_line::<V, INC_POS, APOS, true>(ln, pr, &col, sc, pwk)
             }
-            None => sync_line::<V, INC_POS, APOS, false>(ln, &ONE8, c, &col, sc, pwk, deep),
+            None if b >= self.full_lines() => {
+                sync_line::<V, INC_POS, APOS, true>(ln, self.tail, &col, sc, pwk)
+            }
+            None => sync_line::<V, INC_POS, APOS, false>(ln, &ONE8, &col, sc, pwk),
         }
     }
 
@@ -208,11 +196,10 @@ impl View<'_> {
     ) {
         for i in 0..self.n_pre {
             let sc = self.row_sc(i);
-            let deep = self.deep(i);
             for b in 0..self.nb {
                 let off = (i * self.nb + b) * LINE;
                 let ln: &[f64; LINE] = lines[off..off + LINE].try_into().expect("line");
-                let (w, e) = self.synced_line::<V, INC_POS, APOS>(ln, i, b, &sc, &deep);
+                let (w, e) = self.synced_line::<V, INC_POS, APOS>(ln, i, b, &sc);
                 let (mut wa, mut ea) = ([0.0; LANE], [0.0; LANE]);
                 w.store(&mut wa);
                 e.store(&mut ea);
@@ -230,11 +217,10 @@ impl View<'_> {
     ) {
         for i in 0..self.n_pre {
             let sc = self.row_sc(i);
-            let deep = self.deep(i);
             for b in 0..self.nb {
                 let off = (i * self.nb + b) * LINE;
                 let ln: &mut [f64; LINE] = (&mut lines[off..off + LINE]).try_into().expect("line");
-                let (w, e) = self.synced_line::<V, INC_POS, APOS>(ln, i, b, &sc, &deep);
+                let (w, e) = self.synced_line::<V, INC_POS, APOS>(ln, i, b, &sc);
                 w.store(part_mut(ln, 0));
                 e.store(part_mut(ln, 1));
                 ln[2 * LANE..].fill(0.0);
