@@ -121,6 +121,10 @@ impl Network {
         let tr = r.f64s("traces", n)?;
         let forced = r.raw("forced spikes", n)?;
         let bad = |what: &str| StateError::Malformed(format!("population {name}: {what}"));
+        let refused = |source| StateError::Value {
+            population: Some(name.clone()),
+            source,
+        };
         if v.iter()
             .chain(&u)
             .chain(&syn)
@@ -133,7 +137,7 @@ impl Network {
             return Err(bad("negative trace"));
         }
         for k in 0..n {
-            check_current(|| "drive".into(), drive[k]).map_err(|e| bad(&e.to_string()))?;
+            check_current(|| "drive".into(), drive[k]).map_err(refused)?;
             check_noise(
                 "neuron",
                 Noise {
@@ -141,7 +145,7 @@ impl Network {
                     std: std[k],
                 },
             )
-            .map_err(|e| bad(&e.to_string()))?;
+            .map_err(refused)?;
         }
         if forced.iter().any(|&f| f > 1) {
             return Err(bad("forced-spike flag not 0/1"));
@@ -277,8 +281,7 @@ impl Network {
 /// for the arrays it describes before anything is allocated.
 fn read_config(r: &mut Reader, payload_len: usize) -> Result<NetworkConfig, StateError> {
     let json = r.bytes("configuration")?;
-    let cfg: NetworkConfig = serde_json::from_slice(json)
-        .map_err(|e| StateError::Malformed(format!("configuration: {e}")))?;
+    let cfg: NetworkConfig = serde_json::from_slice(json).map_err(StateError::ConfigJson)?;
     cfg.validate().map_err(StateError::Config)?;
     let neurons: u64 = cfg.populations.values().map(|p| p.size as u64).sum();
     let slots: u64 = cfg
@@ -333,7 +336,10 @@ impl Header {
             1 => Learning::On { rate },
             x => return Err(StateError::Malformed(format!("unknown learning mode {x}"))),
         };
-        check_rate(learning).map_err(|e| StateError::Malformed(e.to_string()))?;
+        check_rate(learning).map_err(|source| StateError::Value {
+            population: None,
+            source,
+        })?;
         let counts_since = r.u64("count window start")?;
         if counts_since > t {
             return Err(StateError::Malformed(
