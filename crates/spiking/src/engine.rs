@@ -15,7 +15,8 @@ use crate::state::{Reader, Writer};
 
 /// Eligibilities and traces whose magnitude falls below this after a decay
 /// are set to exactly 0, so that values left to decay (a silent group for
-/// minutes) never become subnormal, whose arithmetic is ~100× slower.
+/// minutes) never become subnormal (most CPUs take a slow path for every
+/// operation on a subnormal).
 /// Bound: a flushed eligibility e would have changed its weight by at most
 /// `rate × max|DA| × |e| / (1 − eligibility_decay)` over all future updates,
 /// i.e. ≤ 1.7 × 10⁻²⁰ with the Table 2 constants: less than half an ulp of

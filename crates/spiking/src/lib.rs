@@ -60,8 +60,8 @@
 //!
 //! # Flushing tiny values (subnormals)
 //! Values that only decay (eligibility of a silent group, traces, dopamine)
-//! would reach the subnormal range after ~70 s and make arithmetic ~100×
-//! slower. After every decay a value below [`FLUSH_BELOW`] (2⁻⁷⁰) in
+//! would reach the subnormal range after ~70 s, where most CPUs take a slow
+//! path for every arithmetic operation on them. After every decay a value below [`FLUSH_BELOW`] (2⁻⁷⁰) in
 //! magnitude is set to exactly 0, in both engines. The effect is bounded:
 //! a flushed eligibility could have moved its weight by at most
 //! `rate × max|DA| × 2⁻⁷⁰ / (1 − 0.95) ≈ 1.7 × 10⁻²⁰` in all the future,

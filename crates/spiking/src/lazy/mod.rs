@@ -49,8 +49,9 @@
 //! in the column's last spike period K0 (or there was none), `Q = F ×
 //! (G[n] − G[max(K0, m)])`: one multiply per synapse with per-column
 //! `G[K0]`. A crossing in an earlier period (two or more post spikes in
-//! the interval, the first of which already turned `F` around: about 0.1
-//! % of touches in the benchmark protocol) is detected per line of 8
+//! the interval, the first of which already turned `F` around: rare, since
+//! it needs a column to fire twice between two spikes of the row) is
+//! detected per line of 8
 //! synapses and that line is recomputed from the column's level at every
 //! update of the interval (kept per window, one row of levels per update):
 //! exact, just slower.
