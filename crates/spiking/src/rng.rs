@@ -40,7 +40,7 @@
 //! the same bits on every machine, and the scalar, AVX2 and AVX-512 builds
 //! (chosen at run time with `is_x86_feature_detected!`) agree bit for bit:
 //! the fast path is written once, over the integer lanes of
-//! [`crate::simd`].
+//! the crate's `simd` module.
 
 use crate::simd::{Isa, PW8, V8, W8, per_isa};
 
