@@ -35,8 +35,8 @@ pub fn canonical_step(v: &mut f64, u: &mut f64, i: f64, p: &IzhikevichParams) ->
     fired
 }
 
-/// A population's per-neuron state, as one step changes it (each slice at
-/// least as long as `v`).
+/// A population's per-neuron state, as one step changes it (each slice as
+/// long as `v`).
 #[derive(Debug)]
 pub(crate) struct Cells<'a> {
     /// Membrane potentials; their length is the population's size.
@@ -49,8 +49,8 @@ pub(crate) struct Cells<'a> {
     pub trace: &'a mut [f64],
 }
 
-/// A population's input currents besides the synaptic ones (each slice at
-/// least as long as the population).
+/// A population's input currents besides the synaptic ones (each slice as
+/// long as the population).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Input<'a> {
     /// Constant drive per neuron.
@@ -121,68 +121,139 @@ struct Consts<V> {
     zero: V,
 }
 
-#[inline(always)]
-fn at(s: &[f64], k: usize) -> &[f64; 8] {
-    s[k..k + 8].try_into().expect("8 lanes")
+/// The arrays of the first neurons of a population in runs of `G` groups
+/// of 8 neurons, every array equally long (in runs), so that the loops
+/// over them need no bounds checks.
+struct Groups<'a, const G: usize> {
+    v: &'a mut [[[f64; 8]; G]],
+    u: &'a mut [[[f64; 8]; G]],
+    syn: &'a mut [[[f64; 8]; G]],
+    trace: &'a mut [[[f64; 8]; G]],
+    drive: &'a [[[f64; 8]; G]],
+    mean: &'a [[[f64; 8]; G]],
+    std: &'a [[[f64; 8]; G]],
+    /// This step's normals (when noiseless, any array: it is not read).
+    z: &'a [[[f64; 8]; G]],
+    /// Each group's spike mask.
+    masks: &'a mut [[u8; G]],
 }
 
+/// `x` as runs of two, and what is left (one or none).
 #[inline(always)]
-fn at_mut(s: &mut [f64], k: usize) -> &mut [f64; 8] {
-    (&mut s[k..k + 8]).try_into().expect("8 lanes")
+fn twos<T>(x: &mut [[T; 1]]) -> (&mut [[T; 2]], &mut [[T; 1]]) {
+    let (two, one) = x.as_flattened_mut().as_chunks_mut();
+    (two, one.as_chunks_mut().0)
 }
 
-/// The step of `G` groups of 8 neurons from neuron `k` on, their
-/// operations interleaved so that the long dependency chains overlap; the
-/// spike mask of group `(k + 8h) / 8` goes to `masks`. The same IEEE
-/// operations in the same order as [`canonical_step`] (none fused).
+/// [`twos`] of a shared slice.
 #[inline(always)]
-fn groups<V: V8, const G: usize, const NOISY: bool>(
-    k0: usize,
-    s: &mut Cells,
-    input: &Input,
-    z: &[f64],
-    c: &Consts<V>,
-    masks: &mut [u8],
-) {
-    let mut vv = [c.zero; G];
-    let mut uu = [c.zero; G];
-    let mut i = [c.zero; G];
-    for h in 0..G {
-        let k = k0 + 8 * h;
-        let x = V::load(at(s.trace, k)).mul(c.td);
-        let tiny = x.abs().lt(c.flush);
-        V::select(tiny, c.zero, x).store(at_mut(s.trace, k));
-        let noise = if NOISY {
-            V::load(at(input.mean, k)).add(V::load(at(input.std, k)).mul(V::load(at(z, k))))
-        } else {
-            V::load(at(input.mean, k))
-        };
-        i[h] = V::load(at(input.drive, k))
-            .add(V::load(at(s.syn, k)))
-            .add(noise);
-        V::splat(0.0).store(at_mut(s.syn, k));
-        vv[h] = V::load(at(s.v, k));
-        uu[h] = V::load(at(s.u, k));
-    }
-    for _ in 0..2 {
-        for h in 0..G {
-            let q = c.k004.mul(vv[h]).mul(vv[h]);
-            let q = q.add(c.k5.mul(vv[h]));
-            let q = q.add(c.k140);
-            let q = q.sub(uu[h]);
-            let q = q.add(i[h]);
-            vv[h] = vv[h].add(c.half.mul(q));
+fn twos_ref<T>(x: &[[T; 1]]) -> (&[[T; 2]], &[[T; 1]]) {
+    let (two, one) = x.as_flattened().as_chunks();
+    (two, one.as_chunks().0)
+}
+
+impl<'a> Groups<'a, 1> {
+    /// The groups of 8 of the first `8 × (n / 8)` neurons (every slice
+    /// `n` long, `masks` at least `n / 8`).
+    #[inline(always)]
+    fn of(s: Cells<'a>, input: Input<'a>, z: &'a [f64], masks: &'a mut [u8]) -> Self {
+        let count = s.v.len() / 8;
+        Groups {
+            v: s.v.as_chunks_mut().0.as_chunks_mut().0,
+            u: s.u.as_chunks_mut().0.as_chunks_mut().0,
+            syn: s.syn.as_chunks_mut().0.as_chunks_mut().0,
+            trace: s.trace.as_chunks_mut().0.as_chunks_mut().0,
+            drive: input.drive.as_chunks().0.as_chunks().0,
+            mean: input.mean.as_chunks().0.as_chunks().0,
+            std: input.std.as_chunks().0.as_chunks().0,
+            z: z.as_chunks().0.as_chunks().0,
+            masks: masks[..count].as_chunks_mut().0,
         }
     }
-    for h in 0..G {
-        let k = k0 + 8 * h;
-        let un = uu[h].add(c.a.mul(c.b.mul(vv[h]).sub(uu[h])));
-        let f = vv[h].ge(c.thirty);
-        V::select(f, c.c, vv[h]).store(at_mut(s.v, k));
-        V::select(f, un.add(c.d), un).store(at_mut(s.u, k));
-        // No branch on the spike test here: a mispredicted one would
-        // discard the dependency chains in flight.
-        masks[k / 8] = V::bits(f);
+
+    /// The groups in pairs, and the last one when their number is odd.
+    #[inline(always)]
+    fn pairs(self) -> (Groups<'a, 2>, Groups<'a, 1>) {
+        let (v, v1) = twos(self.v);
+        let (u, u1) = twos(self.u);
+        let (syn, syn1) = twos(self.syn);
+        let (trace, trace1) = twos(self.trace);
+        let (drive, drive1) = twos_ref(self.drive);
+        let (mean, mean1) = twos_ref(self.mean);
+        let (std, std1) = twos_ref(self.std);
+        let (z, z1) = twos_ref(self.z);
+        let (masks, masks1) = twos(self.masks);
+        (
+            Groups {
+                v,
+                u,
+                syn,
+                trace,
+                drive,
+                mean,
+                std,
+                z,
+                masks,
+            },
+            Groups {
+                v: v1,
+                u: u1,
+                syn: syn1,
+                trace: trace1,
+                drive: drive1,
+                mean: mean1,
+                std: std1,
+                z: z1,
+                masks: masks1,
+            },
+        )
+    }
+}
+
+/// The step of every run of `G` groups, the operations of a run's groups
+/// interleaved so that their long dependency chains overlap. The same
+/// IEEE operations in the same order as [`canonical_step`] (none fused).
+#[inline(always)]
+fn step_groups<V: V8, const G: usize, const NOISY: bool>(a: Groups<G>, c: &Consts<V>) {
+    for j in 0..a.v.len() {
+        let mut vv = [c.zero; G];
+        let mut uu = [c.zero; G];
+        let mut i = [c.zero; G];
+        for h in 0..G {
+            let x = V::load(&a.trace[j][h]).mul(c.td);
+            let tiny = x.abs().lt(c.flush);
+            V::select(tiny, c.zero, x).store(&mut a.trace[j][h]);
+            let noise = if NOISY {
+                V::load(&a.mean[j][h]).add(V::load(&a.std[j][h]).mul(V::load(&a.z[j][h])))
+            } else {
+                V::load(&a.mean[j][h])
+            };
+            i[h] = V::load(&a.drive[j][h])
+                .add(V::load(&a.syn[j][h]))
+                .add(noise);
+            c.zero.store(&mut a.syn[j][h]);
+            vv[h] = V::load(&a.v[j][h]);
+            uu[h] = V::load(&a.u[j][h]);
+        }
+        for _ in 0..2 {
+            for h in 0..G {
+                let q = c.k004.mul(vv[h]).mul(vv[h]);
+                let q = q.add(c.k5.mul(vv[h]));
+                let q = q.add(c.k140);
+                let q = q.sub(uu[h]);
+                let q = q.add(i[h]);
+                vv[h] = vv[h].add(c.half.mul(q));
+            }
+        }
+        for h in 0..G {
+            let un = uu[h].add(c.a.mul(c.b.mul(vv[h]).sub(uu[h])));
+            let f = vv[h].ge(c.thirty);
+            V::select(f, c.c, vv[h]).store(&mut a.v[j][h]);
+            V::select(f, un.add(c.d), un).store(&mut a.u[j][h]);
+            // No branch on the spike test here: a mispredicted one would
+            // discard the dependency chains in flight.
+            a.masks[j][h] = V::bits(f);
+        }
     }
 }
 
@@ -192,7 +263,7 @@ fn groups<V: V8, const G: usize, const NOISY: bool>(
 /// neurons.
 #[inline(always)]
 fn step_lanes<V: V8, const NOISY: bool>(
-    mut s: Cells,
+    s: Cells,
     input: Input,
     td: f64,
     p: &IzhikevichParams,
@@ -200,14 +271,16 @@ fn step_lanes<V: V8, const NOISY: bool>(
     fired: &mut Vec<u32>,
 ) {
     let n = s.v.len();
-    assert!(s.u.len() >= n && s.syn.len() >= n && s.trace.len() >= n);
-    assert!(input.drive.len() >= n && input.mean.len() >= n && input.std.len() >= n);
-    let z: &[f64] = match input.z {
-        Some(z) if NOISY => &z[..n],
-        _ => &[],
+    let z = match input.z {
+        Some(z) if NOISY => z,
+        _ => input.mean,
     };
+    // Equal lengths, checked once, so that the loops need no bounds checks.
+    assert!(s.u.len() == n && s.syn.len() == n && s.trace.len() == n);
+    assert!(input.drive.len() == n && input.mean.len() == n && input.std.len() == n);
+    assert!(z.len() == n && masks.len() >= n / 8);
     let full = n / 8 * 8;
-    let masks = &mut masks[..full / 8];
+    let count = full / 8;
     let c = Consts {
         td: V::splat(td),
         flush: V::splat(FLUSH_BELOW),
@@ -222,17 +295,27 @@ fn step_lanes<V: V8, const NOISY: bool>(
         d: V::splat(p.d),
         zero: V::splat(0.0),
     };
-    let mut k = 0;
+    let Cells { v, u, syn, trace } = s;
+    let groups = Groups::of(
+        Cells {
+            v: &mut *v,
+            u: &mut *u,
+            syn: &mut *syn,
+            trace: &mut *trace,
+        },
+        input,
+        z,
+        &mut *masks,
+    );
     if V::CHAINS >= 2 {
-        while k + 16 <= full {
-            groups::<V, 2, NOISY>(k, &mut s, &input, z, &c, masks);
-            k += 16;
-        }
+        let (pairs, last) = groups.pairs();
+        step_groups::<V, 2, NOISY>(pairs, &c);
+        step_groups::<V, 1, NOISY>(last, &c);
+    } else {
+        step_groups::<V, 1, NOISY>(groups, &c);
     }
-    while k < full {
-        groups::<V, 1, NOISY>(k, &mut s, &input, z, &c, masks);
-        k += 8;
-    }
+    let s = Cells { v, u, syn, trace };
+    let masks = &masks[..count];
     for (g, &m) in masks.iter().enumerate() {
         let mut bits = m as u32;
         while bits != 0 {

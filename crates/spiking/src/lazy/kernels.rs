@@ -11,6 +11,7 @@ use crate::simd::{P8, V8};
 
 /// The `dg0` scratch: `G[k] − G[K0]` per column, from the window's prefix
 /// sum now (`g_now`) and each column's `G[K0]`.
+#[inline(always)]
 pub(super) fn dg0_values(g_now: f64, rec_g: &[f64], out: &mut [f64]) {
     for (d, &g0) in out.iter_mut().zip(rec_g) {
         *d = g_now - g0;

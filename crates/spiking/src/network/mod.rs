@@ -88,13 +88,17 @@ enum EngineImpl {
     Lazy(LazyEngine),
 }
 
+// `#[inline]`: called from the other files of this module, which may be
+// compiled in other codegen units.
 impl EngineImpl {
+    #[inline]
     fn get(&self) -> &dyn SynapseEngine {
         match self {
             EngineImpl::Dense(e) => e,
             EngineImpl::Lazy(e) => e,
         }
     }
+    #[inline]
     fn get_mut(&mut self) -> &mut dyn SynapseEngine {
         match self {
             EngineImpl::Dense(e) => e,
