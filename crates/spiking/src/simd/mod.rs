@@ -98,6 +98,12 @@ macro_rules! per_isa {
                     return unsafe { avx2 $(::<$($cn),+>)? ($($arg),*) };
                 }
             }
+            // (Elsewhere only the portable form exists; the cap is read all
+            // the same, so that nothing goes unused.)
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                $(let _ = $cap;)?
+            }
             #[allow(dead_code)]
             type $V = $crate::simd::P8;
             $body
