@@ -4,7 +4,7 @@
 # and `create_permission DIR NAME POLICY` make, with permissions that fit
 # the robot's topics (README "Topics", SPEC section 4).
 #
-#   scripts/keystore.sh DIR                        # enclaves /simulator /brain /reward /viewer /operator
+#   scripts/keystore.sh DIR                        # enclaves /simulator /brain /reward /viewer /operator /launcher
 #   scripts/keystore.sh DIR --namespace /robot1    # /robot1/simulator, /robot1/brain, ...
 #   scripts/keystore.sh DIR --enclave /robot1/brain --enclave /robot1/teleop=operator
 #
@@ -111,6 +111,8 @@ NAMESPACE="${NAMESPACE%/}"
 
 if [[ ${#ENCLAVES[@]} -eq 0 ]]; then
   for r in "${ROLES[@]}"; do ENCLAVES+=("$NAMESPACE/$r"); done
+  # `snn-nav run`'s own listener (episodes, odometry, weights): a viewer.
+  ENCLAVES+=("$NAMESPACE/launcher=viewer")
 fi
 for e in "${ENCLAVES[@]}"; do
   path="${e%%=*}"

@@ -6,8 +6,9 @@ use std::time::Instant;
 use clap::Args;
 use snn_nav_commands::report;
 use snn_nav_config::Configs;
-use snn_nav_launcher::dds;
+use snn_nav_launcher::{dds, secure};
 use snn_nav_ros::DdsScope;
+use snn_nav_ros::security::SecurityOptions;
 
 /// Options of `snn-nav run`.
 #[derive(Debug, Args)]
@@ -32,6 +33,11 @@ pub struct RunArgs {
     /// ROS namespace of the nodes (several robots can share a domain).
     #[arg(long, default_value = "/")]
     pub namespace: String,
+    /// Run with DDS Security enforced: a throw-away keystore in
+    /// `OUT/keystore` gives each node its enclave (else the ROS_SECURITY_*
+    /// variables decide, as for any ROS 2 node).
+    #[arg(long)]
+    pub secure: bool,
     /// Skip the figures.
     #[arg(long)]
     pub no_figures: bool,
@@ -61,10 +67,23 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
             "widened interfaces"
         }
     )?;
+    let security = if args.secure {
+        let dir = args.out.join("keystore");
+        let opts = secure::throwaway_keystore(&dir, &args.namespace)?;
+        writeln!(
+            out,
+            "DDS security enforced: throw-away keystore {}",
+            dir.display()
+        )?;
+        opts
+    } else {
+        SecurityOptions::from_env()
+    };
     let place = dds::Placement {
         domain,
         scope: scope.clone(),
         namespace: args.namespace.clone(),
+        security,
     };
     let result = dds::run_dds_blocking(&c, &place, args.quiet)?;
     let wall = t0.elapsed().as_secs_f64();

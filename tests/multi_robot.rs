@@ -36,6 +36,7 @@ async fn four_robots_in_namespaces_do_not_hear_each_other() {
                 domain: DOMAIN,
                 scope: DdsScope::Loopback,
                 namespace: format!("/robot{k}"),
+                security: Default::default(),
             };
             dds::run_dds(&c, &place, true).await.unwrap()
         }));

@@ -24,7 +24,9 @@ use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_ros::names::RemapRule;
+use snn_nav_ros::names::fully_qualified;
 use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::security::{self, SecurityOptions};
 use snn_nav_ros::{DdsScope, RosNode, dds, qos};
 use snn_nav_session::ScenarioSource;
 use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode};
@@ -74,6 +76,10 @@ pub struct Placement {
     pub scope: DdsScope,
     /// ROS namespace of all three nodes.
     pub namespace: String,
+    /// DDS Security: off, or the keystore whose enclaves the nodes take
+    /// (their fully qualified names: `/simulator`, `/brain`, and
+    /// `/launcher` for the launcher's own listener).
+    pub security: SecurityOptions,
 }
 
 impl Placement {
@@ -83,6 +89,7 @@ impl Placement {
             domain,
             scope: DdsScope::Loopback,
             namespace: "/".into(),
+            security: SecurityOptions::default(),
         }
     }
 
@@ -111,9 +118,15 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
     brain_p.node.record_raster_seconds = c.launcher.protocol.record.raster_seconds;
     brain_p.node.group_weights_period = c.launcher.protocol.record.weights_every;
 
-    let sim_ctx = dds::context(domain, scope)?;
-    let brain_ctx = dds::context(domain, scope)?;
-    let own_ctx = dds::context(domain, scope)?;
+    let context = |node: &str| -> anyhow::Result<ros2_client::Context> {
+        let enclave = fully_qualified(ns, node);
+        let (ctx, _) = security::context(domain, scope, &place.security, &enclave)
+            .with_context(|| format!("the {node} node's DDS participant"))?;
+        Ok(ctx)
+    };
+    let sim_ctx = context("simulator")?;
+    let brain_ctx = context("brain")?;
+    let own_ctx = context("launcher")?;
     let (sim, sim_handle) = SimulatorNode::new(&sim_ctx, ns, "simulator", place.remaps(), sim_p)?;
     let (brain, brain_handle) = BrainNode::new(&brain_ctx, ns, "brain", place.remaps(), brain_p)?;
 

@@ -3,3 +3,4 @@
 
 pub mod affinity;
 pub mod dds;
+pub mod secure;

@@ -9,6 +9,7 @@ use ros2_client::Context;
 
 use crate::args::{ArgsError, RosArgs};
 use crate::dds::{DdsError, DdsScope, domain_id_from_env};
+use crate::security::SecurityOptions;
 
 /// Why a node process could not start.
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +23,9 @@ pub enum ProcessError {
     /// The program's own options are malformed (or help was asked for).
     #[error("{0}")]
     Cli(String),
+    /// DDS Security refused (Enforce without valid files, or bad files).
+    #[error(transparent)]
+    Security(#[from] crate::security::SecurityError),
     /// The runtime could not start.
     #[error("cannot start the runtime: {0}")]
     Runtime(#[from] std::io::Error),
@@ -122,11 +126,27 @@ impl NodeProcess {
         E: From<ProcessError>,
     {
         let rt = Self::runtime()?;
-        let ctx = crate::dds::context(self.domain, &self.scope).map_err(ProcessError::from)?;
+        let (ctx, _) = crate::security::context(
+            self.domain,
+            &self.scope,
+            &SecurityOptions::from_env(),
+            &self.enclave(),
+        )
+        .map_err(ProcessError::from)?;
         let out = rt.block_on(node(ctx.clone(), self));
         drop(rt);
         drop(ctx);
         out
+    }
+
+    /// The node's DDS Security enclave: `--enclave`, else its fully
+    /// qualified name (`/brain`, `/robot1/brain`), whose folder
+    /// `scripts/keystore.sh` makes.
+    pub fn enclave(&self) -> String {
+        self.ros
+            .enclave
+            .clone()
+            .unwrap_or_else(|| crate::names::fully_qualified(&self.namespace, &self.name))
     }
 
     /// A runtime for the node: two worker threads, timers and I/O.
