@@ -545,7 +545,13 @@ const NO_LOCATORS: &str =
 /// drop it, `Some(Some(prefix))` to hold it back until the participants
 /// being built are known.
 fn is_known_noise(meta: &Metadata<'_>, message: &str) -> Option<Option<String>> {
-    if meta.target() != "rustdds::rtps::writer" || *meta.level() != Level::WARN {
+    if *meta.level() != Level::WARN {
+        return None;
+    }
+    if meta.target() == "rustdds::rtps::dp_event_loop" {
+        return is_secure_self_match(message).then_some(None);
+    }
+    if meta.target() != "rustdds::rtps::writer" {
         return None;
     }
     let rest = message.strip_prefix(NO_LOCATORS)?;
@@ -558,6 +564,28 @@ fn is_known_noise(meta: &Metadata<'_>, message: &str) -> Option<Option<String>> 
     } else {
         None
     }
+}
+
+/// The other self-matching record: a secured participant (DDS Security
+/// on) matches its own builtin endpoints as above, finds no remote
+/// security info for them and warns, once per builtin endpoint (about 24
+/// lines at start-up), that local and remote "have incompatible security,
+/// ignoring the remote" (`DPEventLoop::update_participant` in rustdds
+/// 0.15.1). Dropped only when both GUIDs carry the same prefix, that is,
+/// when the "remote" is the participant itself.
+fn is_secure_self_match(message: &str) -> bool {
+    let Some(body) = message.strip_suffix("have incompatible security, ignoring the remote.")
+    else {
+        return false;
+    };
+    let prefix_after = |tag: &str| {
+        body.find(tag)
+            .and_then(|i| body.get(i + tag.len()..i + tag.len() + 24))
+    };
+    let local = prefix_after("Local reader GUID {").or_else(|| prefix_after("Local writer GUID {"));
+    let remote =
+        prefix_after("remote writer GUID {").or_else(|| prefix_after("remote reader GUID {"));
+    matches!((local, remote), (Some(l), Some(r)) if l == r)
 }
 
 fn hold_back(prefix: String, line: String, console: &Console) {
@@ -625,6 +653,17 @@ mod tests {
         assert_eq!(Severity::parse("loud"), None);
         assert_eq!(Severity::Warn.rcl_level(), 30);
         assert_eq!(Severity::of(&Level::TRACE), Severity::Debug);
+    }
+
+    #[test]
+    fn only_a_secured_participants_match_with_itself_is_dropped() {
+        let own = "Local reader GUID {c65fb3137e48bd46fed620aa EntityId::SPDP_BUILTIN_PARTICIPANT_READER} and remote writer GUID {c65fb3137e48bd46fed620aa EntityId::SPDP_BUILTIN_PARTICIPANT_WRITER} have incompatible security, ignoring the remote.";
+        let other = "Local writer GUID {c65fb3137e48bd46fed620aa EntityId {[0, 0, 9] EntityKind::WRITER_NO_KEY_USER_DEFINED}} and remote reader GUID {a2418f9ac32ee3c190484b27 EntityId {[0, 0, 7] EntityKind::READER_NO_KEY_USER_DEFINED}} have incompatible security, ignoring the remote.";
+        assert!(is_secure_self_match(own));
+        assert!(!is_secure_self_match(other));
+        assert!(!is_secure_self_match(
+            "have incompatible security, ignoring the remote."
+        ));
     }
 
     #[test]
