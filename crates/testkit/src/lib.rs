@@ -3,9 +3,11 @@
 //! project's Python inspection tool (`scripts/ros2_inspect.py`, PyPI
 //! `cyclonedds`) and the eProsima Fast DDS test peer
 //! (`target/fastdds-peer/snn-nav-fastdds-peer`), both run on loopback in a
-//! given domain.
+//! given domain. And the process's own UDP sockets, from `/proc`.
 
+use std::collections::HashSet;
 use std::io::Read;
+use std::net::{IpAddr, Ipv4Addr, Ipv6Addr, SocketAddr};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::thread;
@@ -205,4 +207,81 @@ impl Drop for Running {
 /// panicking (with its stderr) if it fails.
 pub fn run_ok(what: &str, cmd: Command, timeout: Duration) -> String {
     Running::spawn(what, cmd, timeout).stdout()
+}
+
+/// The inodes of the sockets this process holds open (`/proc/self/fd`).
+fn own_socket_inodes() -> HashSet<u64> {
+    let mut inodes = HashSet::new();
+    for entry in std::fs::read_dir("/proc/self/fd").expect("/proc/self/fd") {
+        let Ok(entry) = entry else { continue };
+        // An fd closed since the listing has no link any more.
+        let Ok(target) = std::fs::read_link(entry.path()) else {
+            continue;
+        };
+        let t = target.to_string_lossy();
+        if let Some(n) = t.strip_prefix("socket:[").and_then(|r| r.strip_suffix(']')) {
+            inodes.insert(n.parse().expect("socket inode"));
+        }
+    }
+    inodes
+}
+
+/// A local address of `/proc/net/udp*`: the IPv4 address in hex as one
+/// host-order word, IPv6 as four; then the port.
+pub fn parse_proc_net_address(s: &str) -> SocketAddr {
+    let (ip, port) = s.split_once(':').expect("ADDR:PORT");
+    let port = u16::from_str_radix(port, 16).expect("port");
+    let word = |i: usize| u32::from_str_radix(&ip[8 * i..8 * i + 8], 16).expect("address word");
+    let ip = if ip.len() == 8 {
+        IpAddr::V4(Ipv4Addr::from(word(0).to_ne_bytes()))
+    } else {
+        let mut b = [0u8; 16];
+        for i in 0..4 {
+            b[4 * i..4 * i + 4].copy_from_slice(&word(i).to_ne_bytes());
+        }
+        IpAddr::V6(Ipv6Addr::from(b))
+    };
+    SocketAddr::new(ip, port)
+}
+
+/// The local addresses of this process's UDP sockets (IPv4 and IPv6),
+/// sorted: the socket inodes of `/proc/self/fd` looked up in
+/// `/proc/net/udp` and `/proc/net/udp6`.
+pub fn own_udp_sockets() -> Vec<SocketAddr> {
+    let own = own_socket_inodes();
+    let mut found = Vec::new();
+    for table in ["/proc/net/udp", "/proc/net/udp6"] {
+        let text = std::fs::read_to_string(table).unwrap_or_default();
+        for line in text.lines().skip(1) {
+            let f: Vec<&str> = line.split_whitespace().collect();
+            let inode: u64 = f[9].parse().expect("inode column");
+            if own.contains(&inode) {
+                found.push(parse_proc_net_address(f[1]));
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn proc_net_addresses_parse() {
+        let p = parse_proc_net_address;
+        assert_eq!(p("0100007F:1CF2"), "127.0.0.1:7410".parse().unwrap());
+        assert_eq!(p("00000000:0000"), "0.0.0.0:0".parse().unwrap());
+        assert_eq!(
+            p("00000000000000000000000001000000:0035"),
+            "[::1]:53".parse().unwrap()
+        );
+    }
+
+    #[test]
+    fn a_bound_socket_is_listed() {
+        let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        assert!(own_udp_sockets().contains(&s.local_addr().unwrap()));
+    }
 }
