@@ -6,6 +6,30 @@
 //! `ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST` does. A real multi-host robot
 //! widens it explicitly (`--dds-interfaces 192.168.1.10` on the command
 //! line, or `SNN_NAV_DDS_INTERFACES`).
+//!
+//! The scope's addresses ([`DdsScope::addresses`]) go to rustdds'
+//! `with_only_networks`. rustdds 0.15.1 bound its sockets to `0.0.0.0`
+//! whatever that filter said; the workspace uses a patched copy
+//! (`vendor/rustdds`, see its `SNN-NAV.md`) in which the filter also decides
+//! where each socket binds. Per participant (`P` its participant id, ports
+//! of DDS's mapping for domain `D`):
+//!
+//! | socket | [`DdsScope::Loopback`] | [`DdsScope::Addresses`] |
+//! |---|---|---|
+//! | SPDP unicast listener, `7410 + 250 D + 2 P` | `127.0.0.1` | each address given, and `127.0.0.1` (one socket each, same port) |
+//! | user-traffic unicast listener, `7411 + 250 D + 2 P` | `127.0.0.1` | as above |
+//! | multicast listeners, `7400`/`7401 + 250 D` | none (`lo` cannot multicast) | the group `239.255.0.1`, joined on the interfaces of the addresses that can multicast; none if no such interface |
+//! | unicast sender, ephemeral port | `127.0.0.1` | the first non-loopback address given (else the first) |
+//! | multicast senders | none | one per multicast interface of the addresses, bound to its address |
+//!
+//! rustdds' unicast transport is IPv4 only: IPv6 addresses in the scope
+//! bind nothing. The participant advertises exactly its bound unicast addresses (and the
+//! group when it joined one). In loopback scope peers on this host find it
+//! by unicast SPDP to `127.0.0.1` at the well-known ports of the first
+//! participant ids, which rustdds sends and Cyclone DDS
+//! (`scripts/cyclonedds-loopback.xml`) and the Fast DDS test peer (initial
+//! peers) send too. [`DdsScope::AllInterfaces`] is rustdds' own default:
+//! `0.0.0.0` everywhere. `tests/sockets.rs` lists a running robot's sockets.
 
 use std::net::{IpAddr, Ipv4Addr};
 
