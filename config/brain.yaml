@@ -5,6 +5,7 @@ brain:
     # lockstep: one control period per complete sensor frame (same stamp), as
     # fast as it computes; realtime: one period per control_period of wall time.
     time_mode: lockstep
+    use_sim_time: false             # bool, realtime: stamps and the control tick follow /clock instead of the wall clock
     phase: train                    # train (learn, babble) or test (frozen, background noise); also topic ~/phase
     seed: 1                         # seed of the network and of exploration
     control_period: 0.01            # s, must equal encoding.period_ms

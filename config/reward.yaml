@@ -7,6 +7,7 @@ reward:
     # lockstep: judge each frame once its four readings (same stamp) are in;
     # realtime: judge the latest readings every control period.
     time_mode: lockstep
+    use_sim_time: false             # bool, realtime: stamps and the judging tick follow /clock instead of the wall clock
     control_period: 0.01            # s, realtime judging period
     sensor_timeout: 0.5             # s (wall), realtime: judge nothing while a sensor is silent this long
     frame_id: base_link             # frame of the published reward

@@ -9,6 +9,7 @@ simulator:
     # answering the previous frame arrived (a learner runs as fast as it
     # computes); realtime: one period per control period of wall time.
     time_mode: lockstep
+    use_sim_time: false             # bool, declared as on every ROS 2 node; the simulator publishes /clock itself
     realtime_factor: 1.0            # 1, simulated s per wall s in realtime mode
     control_period: 0.01            # s, sensor and command period (the paper's 10 ms encoding period)
     watchdog_timeout: 0.5           # s (simulated), realtime: stop the robot when commands stop (diff_drive_controller's default)

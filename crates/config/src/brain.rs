@@ -46,6 +46,9 @@ pub struct CheckpointParams {
 pub struct BrainNodeParams {
     /// Lockstep or realtime.
     pub time_mode: BrainTimeMode,
+    /// Take time from `/clock` (simulated time) instead of the wall clock,
+    /// as every ROS 2 node does with `use_sim_time`.
+    pub use_sim_time: bool,
     /// Starting phase.
     pub phase: Phase,
     /// Seed of the network and of exploration.

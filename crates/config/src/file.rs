@@ -278,6 +278,12 @@ impl Params {
         }
         let value: Value = serde_yaml_ng::from_str(raw)
             .map_err(|e| err(format!("value is not valid YAML: {e}")))?;
+        self.set_existing(name, value).map_err(err)
+    }
+
+    /// Sets the existing parameter `name` (dotted) to `value`; a name that
+    /// is not in the tree, or names a table, is an error saying so.
+    pub fn set_existing(&mut self, name: &str, value: Value) -> Result<(), String> {
         let mut table = &mut self.tree;
         let parts: Vec<&str> = name.split('.').collect();
         for (i, part) in parts.iter().enumerate() {
@@ -285,16 +291,16 @@ impl Params {
             let last = i + 1 == parts.len();
             if !table.contains_key(&key) {
                 let known: Vec<&str> = table.keys().filter_map(Value::as_str).collect();
-                return Err(err(format!(
+                return Err(format!(
                     "unknown parameter `{}` (known here: {})",
                     parts[..=i].join("."),
                     known.join(", ")
-                )));
+                ));
             }
             let slot = table.get_mut(&key).expect("checked above");
             if last {
                 if matches!(slot, Value::Mapping(_)) && !matches!(value, Value::Mapping(_)) {
-                    return Err(err(format!("`{name}` is a table, not a single value")));
+                    return Err(format!("`{name}` is a table, not a single value"));
                 }
                 *slot = value;
                 return Ok(());
@@ -302,10 +308,10 @@ impl Params {
             match slot {
                 Value::Mapping(m) => table = m,
                 _ => {
-                    return Err(err(format!(
+                    return Err(format!(
                         "`{}` is a value, not a table",
                         parts[..=i].join(".")
-                    )));
+                    ));
                 }
             }
         }

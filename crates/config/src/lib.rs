@@ -9,6 +9,7 @@
 //! | [`load`] | the one layered loader: shipped defaults, then files, then overrides ([`NodeParams`]) |
 //! | [`shipped`] | the shipped `config/*.yaml`, compiled in |
 //! | [`decl`] | parameter declarations: name, type, unit, description, range, dynamic |
+//! | [`live`] | a running node's parameters: typed leaves, and the rules for changing them |
 //! | [`brain`], [`simulator`], [`reward`], [`launcher`] | each node's parameter types, embedding the pure libraries' configs |
 //!
 //! Library configs are embedded, not mirrored: the brain node's parameters
@@ -21,6 +22,7 @@ pub mod decl;
 pub mod error;
 pub mod file;
 pub mod launcher;
+pub mod live;
 pub mod load;
 pub mod qos;
 pub mod reward;
@@ -31,6 +33,7 @@ pub use brain::{BrainNodeParams, BrainParams, BrainTimeMode, CheckpointParams};
 pub use error::ConfigError;
 pub use file::{ParamError, ParamFile, Params, ROS_PARAMETERS};
 pub use launcher::{Configs, DdsRunParams, ExperimentCheckpointParams, LauncherParams};
+pub use live::LiveParams;
 pub use load::{NodeParams, load};
 pub use qos::{Reliability, SensorQos};
 pub use reward::{RewardParams, RewardTimeMode};

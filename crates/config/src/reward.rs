@@ -28,6 +28,9 @@ pub enum RewardTimeMode {
 pub struct RewardParams {
     /// Lockstep or realtime.
     pub time_mode: RewardTimeMode,
+    /// Take time from `/clock` (simulated time) instead of the wall clock,
+    /// as every ROS 2 node does with `use_sim_time`.
+    pub use_sim_time: bool,
     /// Realtime judging period (s).
     pub control_period: f64,
     /// Realtime: judge nothing while a sensor is silent this long (s).

@@ -88,6 +88,9 @@ pub struct EpisodeParams {
 pub struct SimulatorParams {
     /// Realtime or lockstep.
     pub time_mode: TimeMode,
+    /// Declared as on every ROS 2 node; the simulator is the source of
+    /// `/clock`, so its own time is simulated whatever this says.
+    pub use_sim_time: bool,
     /// Simulated seconds per wall second in realtime mode.
     pub realtime_factor: f64,
     /// Sensor period and command period (s).

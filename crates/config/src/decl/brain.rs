@@ -17,6 +17,12 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints("one of: lockstep, realtime"),
     D::new(
+        "use_sim_time",
+        T::Bool,
+        "",
+        "Realtime: the stamps of what the node publishes and its control tick follow /clock (rosgraph_msgs/Clock) instead of the wall clock; lockstep already runs on the frames' simulated stamps",
+    ),
+    D::new(
         "phase",
         T::String,
         "",

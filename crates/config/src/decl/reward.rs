@@ -15,6 +15,12 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints("one of: lockstep, realtime"),
     D::new(
+        "use_sim_time",
+        T::Bool,
+        "",
+        "Realtime: the stamps of the published rewards and the judging tick follow /clock (rosgraph_msgs/Clock) instead of the wall clock; lockstep already uses the readings' stamps",
+    ),
+    D::new(
         "control_period",
         T::Double,
         "s",

@@ -103,6 +103,12 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints("one of: realtime, lockstep"),
     D::new(
+        "use_sim_time",
+        T::Bool,
+        "",
+        "Declared as on every ROS 2 node; the simulator is the source of /clock, so its time is simulated either way",
+    ),
+    D::new(
         "realtime_factor",
         T::Double,
         "1",
