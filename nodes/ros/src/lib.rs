@@ -12,14 +12,18 @@
 //!   their ROS names, resolved and remapped.
 //! - [`security`]: DDS Security with SROS2 enclaves (`ROS_SECURITY_*`),
 //!   still limited to the participant's scope.
+//! - [`params`]: the six ROS 2 parameter services and `/parameter_events`,
+//!   from a node's declaration list; [`clock`]: `/clock` for `use_sim_time`.
 //! - [`logging`]: the console as rcl's (`[INFO] [sec.nsec] [node]: ...`),
 //!   `--log-level`, and [`rosout`]: the node's records on `/rosout`.
 
 pub mod args;
+pub mod clock;
 pub mod dds;
 pub mod logging;
 pub mod names;
 pub mod node;
+pub mod params;
 pub mod process;
 pub mod publish;
 pub mod qos;
