@@ -7,13 +7,14 @@
 //! commands, and calls parameter services and reads `/rosout` the way an
 //! rmw_fastrtps node does.
 //!
-//! The project's nodes serve no parameters and write no `/rosout` yet, so
-//! those client paths are tested against a scratch ros2-client node with
-//! ros2-client's own parameter services and `rosout!`.
+//! The peer's parameter client is tested against the real brain node (its
+//! own parameter services, `snn_nav_ros::params`) and against a scratch
+//! ros2-client node with ros2-client's built-in ones; `/rosout` against a
+//! scratch node's `rosout!`.
 //!
 //! Every participant is loopback only (the peer's transport is whitelisted
-//! to 127.0.0.1, without multicast). DDS domains 150 and 153-158, one per
-//! test (151 and 152 are msgs/tests/interop_cyclone.rs').
+//! to 127.0.0.1, without multicast). DDS domains 150, 153-158 and 73, one
+//! per test (151 and 152 are msgs/tests/interop_cyclone.rs').
 
 mod common;
 
@@ -674,4 +675,215 @@ async fn fastdds_receives_rosout_records_of_a_ros2_client_node() {
         "{out}"
     );
     assert_eq!(recs[1]["level"], 20, "INFO");
+}
+
+/// The real brain node (lockstep, driven by frames from a Rust stand-in
+/// robot) seen from the peer as `ros2 param` on rmw_fastrtps sees it: it
+/// lists the declared names, gets the values the node runs with, and a
+/// set of `decoding.base_speed` changes the commands the node publishes;
+/// read-only and unknown parameters are refused with the reason; every
+/// accepted change is announced on `/parameter_events`.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn fastdds_lists_gets_and_sets_parameters_of_the_brain_node() {
+    use ros2_client::parameters::raw;
+    use snn_nav_brain_node::BrainNode;
+    use snn_nav_config::BrainParams;
+    use snn_nav_msgs::builtin_interfaces::Time;
+    use snn_nav_msgs::geometry_msgs::Twist;
+    use snn_nav_msgs::msg::{ColourReading, Reward};
+    use snn_nav_msgs::sensor_msgs::Range;
+    use snn_nav_msgs::std_msgs::{ColorRGBA, Header};
+
+    const DOMAIN: u16 = 73;
+    let ctx = context(DOMAIN);
+    let tree = snn_nav_config::load::tree::<BrainParams>("/", "brain", &[], &[]).unwrap();
+    let p = snn_nav_config::load::typed::<BrainParams>(&tree).unwrap();
+    let (node, brain_handle) = BrainNode::new(&ctx, "/", "brain", vec![], p.clone()).unwrap();
+    let brain_task = tokio::spawn(node.serve_parameters(tree).unwrap().run());
+
+    // The stand-in robot: a complete frame (nothing in range, nothing
+    // seen) every 20 ms of wall time, 10 ms apart in stamps.
+    // A participant of its own: rustdds matches no reader with a writer of
+    // the same participant.
+    let robot_ctx = context(DOMAIN);
+    let mut me = common::client_node(&robot_ctx, "/", "fake_robot");
+    let s = qos::sensor_data();
+    let us = ["ultrasonic/left", "ultrasonic/right"].map(|t| {
+        me.publisher::<Range>(t, Range::type_name(), s.clone())
+            .unwrap()
+    });
+    let colour = ["colour/left", "colour/right"].map(|t| {
+        me.publisher::<ColourReading>(t, ColourReading::type_name(), s.clone())
+            .unwrap()
+    });
+    let reward = me
+        .publisher::<Reward>("reward", Reward::type_name(), qos::reliable())
+        .unwrap();
+    let cmd = me
+        .subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())
+        .unwrap();
+    let events = me
+        .subscription::<raw::ParameterEvent>(
+            "/parameter_events",
+            ros2_client::MessageTypeName::new("rcl_interfaces", "ParameterEvent"),
+            snn_nav_ros::params::events_qos(),
+        )
+        .unwrap();
+    let speeds = Arc::new(Mutex::new(Vec::<f64>::new()));
+    let sp = speeds.clone();
+    tokio::spawn(async move {
+        let mut st = Box::pin(cmd.async_stream());
+        while let Some(Ok((m, _))) = st.next().await {
+            sp.lock().unwrap().push(m.linear.x);
+        }
+    });
+    let seen = Arc::new(Mutex::new(Vec::<raw::ParameterEvent>::new()));
+    let se = seen.clone();
+    tokio::spawn(async move {
+        let mut st = Box::pin(events.async_stream());
+        while let Some(Ok((m, _))) = st.next().await {
+            se.lock().unwrap().push(m);
+        }
+    });
+    tokio::spawn(async move {
+        let _me = me;
+        for k in 1u64.. {
+            let ns = k * 10_000_000;
+            let header = |f: &str| Header {
+                stamp: Time {
+                    sec: (ns / 1_000_000_000) as i32,
+                    nanosec: (ns % 1_000_000_000) as u32,
+                },
+                frame_id: f.into(),
+            };
+            for p in &us {
+                let _ = p.publish(Range {
+                    header: header("us"),
+                    radiation_type: Range::ULTRASOUND,
+                    field_of_view: 0.52,
+                    min_range: 0.02,
+                    max_range: 4.0,
+                    range: f32::INFINITY,
+                    variance: 0.0,
+                });
+            }
+            for p in &colour {
+                let _ = p.publish(ColourReading {
+                    header: header("colour"),
+                    colour: ColorRGBA::default(),
+                    intensity: 0.0,
+                    field_of_view: 3.0,
+                    min_range: 0.0,
+                    max_range: 6.0,
+                });
+            }
+            let _ = reward.publish(Reward {
+                header: header("base_link"),
+                reward: 0.0,
+                cause: Reward::NONE,
+            });
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+    });
+    async fn speed_seen(speeds: &Arc<Mutex<Vec<f64>>>, v: f64) {
+        common::wait_for(
+            &format!("a cmd_vel with linear.x = {v}"),
+            Duration::from_secs(60),
+            || speeds.lock().unwrap().contains(&v).then_some(()),
+        )
+        .await
+    }
+    // The brain drives at its shipped base speed (nothing in range).
+    speed_seen(&speeds, p.brain.decoding.base_speed).await;
+
+    let t = ["--timeout", "20"];
+    let run = |what: &str, args: &[&str]| {
+        let mut a = args.to_vec();
+        a.extend(t);
+        peer(DOMAIN, what, &a)
+    };
+    let names = finish(run("param-list", &["param-list", "/brain"])).await;
+    for n in [
+        "use_sim_time",
+        "phase",
+        "decoding.turn_gain",
+        "network.populations.motor.size",
+    ] {
+        assert!(names.lines().any(|l| l == n), "{n} not listed:\n{names}");
+    }
+    let got = finish(run(
+        "param-get",
+        &[
+            "param-get",
+            "/brain",
+            "decoding.turn_gain",
+            "phase",
+            "seed",
+            "use_sim_time",
+        ],
+    ))
+    .await;
+    let got = json_lines("param-get", &got);
+    assert_eq!(got[0]["type"], "double");
+    assert_eq!(f(&got[0], "value"), p.brain.decoding.turn_gain);
+    assert_eq!(got[1]["value"], p.node.phase.to_string());
+    assert_eq!(got[2]["value"], p.node.seed);
+    assert_eq!(got[3]["value"], false);
+
+    // Accepted: the node's commands follow the new base speed.
+    let set = finish(run(
+        "param-set",
+        &[
+            "param-set",
+            "/brain",
+            "decoding.base_speed=0.05",
+            "phase=test",
+        ],
+    ))
+    .await;
+    for r in json_lines("param-set", &set) {
+        assert_eq!(r["successful"], true, "{r}");
+    }
+    speed_seen(&speeds, 0.05).await;
+    let got = finish(run("param-get", &["param-get", "/brain", "phase"])).await;
+    assert_eq!(json_lines("param-get", &got)[0]["value"], "test");
+
+    // Refused, with the reason (exit status 4): read-only, unknown, range.
+    for (spec, why) in [
+        ("seed=3", "read-only"),
+        ("no_such=1", "not a parameter"),
+        ("decoding.smoothing=2.0", "outside [0, 1]"),
+    ] {
+        let (code, out, err) = finish_failed(run(
+            &format!("param-set {spec}"),
+            &["param-set", "/brain", spec],
+        ))
+        .await;
+        assert_eq!(code, Some(4), "stdout {out}\nstderr {err}");
+        let r = &json_lines("param-set", &out)[0];
+        assert_eq!(r["successful"], false, "{r}");
+        assert!(r["reason"].as_str().unwrap().contains(why), "{r}");
+    }
+    let got = finish(run("param-get", &["param-get", "/brain", "seed"])).await;
+    assert_eq!(json_lines("param-get", &got)[0]["value"], p.node.seed);
+
+    let ev = common::wait_for("the two parameter events", Duration::from_secs(30), || {
+        let e = seen.lock().unwrap();
+        (e.len() >= 2).then(|| e.clone())
+    })
+    .await;
+    let names: Vec<(&str, &str)> = ev
+        .iter()
+        .flat_map(|e| {
+            e.changed_parameters
+                .iter()
+                .map(|c| (e.node.as_str(), c.name.as_str()))
+        })
+        .collect();
+    assert_eq!(
+        names,
+        [("/brain", "decoding.base_speed"), ("/brain", "phase")]
+    );
+    brain_handle.shutdown();
+    brain_task.await.unwrap().unwrap();
 }

@@ -85,6 +85,9 @@ fn simulator_ends_after_its_episodes_with_a_summary() {
         "episodes.count:=2",
         "-p",
         "world.episode.timeout:=1.0",
+        // Declared on every node, as ROS 2 tools pass it.
+        "-p",
+        "use_sim_time:=true",
     ]);
     let mut run = Running::spawn("simulator", cmd, Duration::from_secs(60));
     let out = run.wait();

@@ -349,6 +349,21 @@ impl Brain {
         }
     }
 
+    /// Takes the parts of `cfg` a running brain may change (decoding,
+    /// exploration, `learning.reward_scale`; the rest must be as before
+    /// and is ignored): the next period runs with them. The network, the
+    /// phase and the random streams are left as they are.
+    pub fn retune(&mut self, cfg: &BrainConfig) -> Result<(), BrainError> {
+        cfg.validate()?;
+        self.cfg.decoding = cfg.decoding.clone();
+        self.cfg.exploration = cfg.exploration.clone();
+        self.cfg.learning.reward_scale = cfg.learning.reward_scale;
+        let std = self.phase_noise().neuron_std;
+        self.net
+            .set_noise(self.groups.motor_pop, Noise { mean: 0.0, std })
+            .map_err(|e| BrainError::Input(e.to_string()))
+    }
+
     /// The current phase.
     pub fn phase(&self) -> Phase {
         self.phase

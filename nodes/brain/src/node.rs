@@ -11,6 +11,9 @@
 //! | `~/spike_counts` | `snn_nav_msgs/msg/SpikeCounts` (motor groups) | sensor data | published, every period |
 //! | `~/group_weights` | `snn_nav_msgs/msg/GroupWeights` | reliable | published every `group_weights_period` |
 //!
+//! Run as a process it also serves the ROS 2 parameter services
+//! ([`BrainNode::serve_parameters`], `snn_nav_ros::params`).
+//!
 //! It uses only what a real robot has: range and colour readings, and a
 //! reward signal (from the simulator's ground truth, or from the reward
 //! node, which derives it from the same sensors).
@@ -28,14 +31,17 @@ use std::time::Duration;
 use ros2_client::{Context, NodeOptions, Publisher};
 use snn_nav_brain::record::{Recorder, Records};
 use snn_nav_brain::{Action, Brain, Phase, SensorHold, SensorInput};
-use snn_nav_config::{BrainParams, BrainTimeMode, CmdVelType};
+use snn_nav_config::decl::ParamValue;
+use snn_nav_config::{BrainParams, BrainTimeMode, CmdVelType, LiveParams, Params};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{GroupWeights, Reward, SpikeCounts};
 use snn_nav_msgs::std_msgs::{Float32, String as RosString};
 use snn_nav_persist::CheckpointStore;
+use snn_nav_ros::clock::SimClock;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
+use snn_nav_ros::params::ParamHandle;
 use snn_nav_ros::reader::spawn_reader;
 use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_spiking::Network;
@@ -69,6 +75,9 @@ pub enum BrainNodeError {
     /// Publishing failed.
     #[error(transparent)]
     Publish(#[from] snn_nav_ros::PublishError),
+    /// The parameters to serve are not the node's (or not valid).
+    #[error(transparent)]
+    Params(#[from] snn_nav_config::ConfigError),
 }
 
 impl BrainNodeError {
@@ -95,6 +104,9 @@ pub enum BrainControl {
     Snapshot(oneshot::Sender<Vec<u8>>),
     /// What the recorder collected so far (rasters, first-reward change).
     TakeRecords(oneshot::Sender<Records>),
+    /// New parameters, accepted by the parameter services: the dynamic
+    /// ones are applied between two periods.
+    Reconfigure(Box<BrainParams>),
     /// Stop (saving the state file, if one is configured).
     Shutdown,
 }
@@ -235,6 +247,12 @@ pub struct BrainNode {
     recorder: Recorder,
     last_stamp: u64,
     pub(crate) hold: SensorHold,
+    /// A sender of the control channel that does not keep it open, for
+    /// the parameter server.
+    control_tx: mpsc::WeakUnboundedSender<BrainControl>,
+    params_handle: Option<ParamHandle<BrainParams>>,
+    /// `/clock`, when `use_sim_time` (realtime).
+    pub(crate) clock: Option<SimClock>,
 }
 
 impl BrainNode {
@@ -327,6 +345,11 @@ impl BrainNode {
         let g = &params.brain.groups;
         let motor_names = vec![g.motor_left.clone(), g.motor_right.clone()];
         let hold = SensorHold::new(params.brain.encoding.hold_periods);
+        let clock = params
+            .node
+            .use_sim_time
+            .then(|| SimClock::subscribe(&mut node))
+            .transpose()?;
         Ok((
             Self {
                 hold,
@@ -345,9 +368,29 @@ impl BrainNode {
                 motor_names,
                 recorder,
                 last_stamp: 0,
+                control_tx: ctl_tx.downgrade(),
+                params_handle: None,
+                clock,
             },
             BrainHandle { tx: ctl_tx },
         ))
+    }
+
+    /// Serves the ROS 2 parameter services (see [`snn_nav_ros::params`])
+    /// over `tree`, the merged parameters the node was loaded from; an
+    /// accepted change of a dynamic parameter (phase, decoding,
+    /// exploration, `learning.reward_scale`) is applied between two
+    /// periods.
+    pub fn serve_parameters(mut self, tree: Params) -> Result<Self, BrainNodeError> {
+        let live = LiveParams::<BrainParams>::new(tree)?;
+        let tx = self.control_tx.clone();
+        let handle = snn_nav_ros::params::serve(&mut self.node, live, move |p: &BrainParams| {
+            if let Some(tx) = tx.upgrade() {
+                let _ = tx.send(BrainControl::Reconfigure(Box::new(p.clone())));
+            }
+        })?;
+        self.params_handle = Some(handle);
+        Ok(self)
     }
 
     /// Runs until [`BrainControl::Shutdown`] or the handle is dropped, then
@@ -424,6 +467,17 @@ impl BrainNode {
                 let _ = ack.send(self.brain.network().encode());
                 Ok(true)
             }
+            Some(BrainControl::Reconfigure(p)) => {
+                self.brain.retune(&p.brain)?;
+                let phase = p.node.phase;
+                let changed = phase != self.params.node.phase;
+                self.params = *p;
+                if changed && phase != self.brain.phase() {
+                    self.apply_phase(phase)?;
+                }
+                info!("parameters applied");
+                Ok(true)
+            }
             Some(BrainControl::Shutdown) | None => Ok(false),
         }
     }
@@ -448,7 +502,20 @@ impl BrainNode {
         Ok(())
     }
 
+    /// Switches phase (a request on `~/phase` or through the handle) and
+    /// records it as the `phase` parameter.
     fn switch_phase(&mut self, p: Phase) -> Result<(), BrainNodeError> {
+        self.apply_phase(p)?;
+        self.params.node.phase = p;
+        if let Some(h) = &self.params_handle
+            && let Err(e) = h.note("phase", ParamValue::String(p.to_string()))
+        {
+            warn!("parameter phase: {e}");
+        }
+        Ok(())
+    }
+
+    fn apply_phase(&mut self, p: Phase) -> Result<(), BrainNodeError> {
         self.brain.set_phase(p)?;
         let t = self.last_stamp as f64 * 1e-9;
         self.recorder.phase_started(&mut self.brain, t);

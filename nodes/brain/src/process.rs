@@ -15,15 +15,14 @@ pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
     let Some(p) = NodeProcess::from_args("snn-nav-brain", "brain", args)? else {
         return Ok(());
     };
-    let params = snn_nav_config::load::<BrainParams>(
-        &p.namespace,
-        &p.name,
-        &p.ros.params_files,
-        &p.ros.params,
-    )?;
+    let files = snn_nav_config::load::read_files(&p.ros.params_files)?;
+    let tree =
+        snn_nav_config::load::tree::<BrainParams>(&p.namespace, &p.name, &files, &p.ros.params)?;
+    let params = snn_nav_config::load::typed::<BrainParams>(&tree)?;
     p.run(|ctx, p| async move {
         let (node, handle) =
             BrainNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
+        let node = node.serve_parameters(tree)?;
         tokio::spawn(async move {
             snn_nav_ros::signals::shutdown().await;
             handle.shutdown();

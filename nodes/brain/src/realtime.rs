@@ -2,10 +2,15 @@
 //! readings (a real robot). A sensor silent for `sensor_timeout` stops the
 //! robot and pauses learning (rewards of that time are dropped: stale data
 //! teaches nothing) until it returns.
+//!
+//! With `use_sim_time` the period is one `control_period` of `/clock`
+//! time, and each period is stamped with the `/clock` time it ran at (the
+//! sensor timeout stays in wall time).
 
 use std::time::{Duration, Instant};
 
 use snn_nav_msgs::msg::Reward;
+use snn_nav_ros::clock::{SimClock, SimTicker};
 use snn_nav_wire::inputs::{Reading, sensor_input};
 
 use crate::node::{BrainNode, BrainNodeError, In, Next, Part};
@@ -14,8 +19,7 @@ impl BrainNode {
     pub(crate) async fn run_realtime(&mut self) -> Result<(), BrainNodeError> {
         let period = Duration::from_secs_f64(self.params.node.control_period);
         let timeout = Duration::from_secs_f64(self.params.node.sensor_timeout);
-        let mut ticker = tokio::time::interval(period);
-        ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+        let mut ticker = Ticker::new(period, self.clock.clone());
         let mut latest: [Option<(Instant, Reading)>; 4] = [None; 4];
         let mut reward_sum = 0.0f32;
         let mut reward_cause = Reward::NONE;
@@ -24,7 +28,7 @@ impl BrainNode {
         let started = Instant::now();
         loop {
             let next = tokio::select! {
-                _ = ticker.tick() => {
+                sim_ns = ticker.tick() => {
                     let now = Instant::now();
                     let fresh = latest
                         .iter()
@@ -40,7 +44,9 @@ impl BrainNode {
                             std::mem::take(&mut reward_sum),
                             std::mem::replace(&mut reward_cause, Reward::NONE),
                         );
-                        let stamp = if latest_stamp > 0 {
+                        let stamp = if let Some(t) = sim_ns {
+                            t
+                        } else if latest_stamp > 0 {
                             latest_stamp
                         } else {
                             now.duration_since(started).as_nanos() as u64
@@ -85,6 +91,36 @@ impl BrainNode {
                 }
                 Some(Next::In(m)) => self.other_input(m)?,
             }
+        }
+    }
+}
+
+/// The control tick: wall time, or `/clock` time with `use_sim_time`.
+enum Ticker {
+    Wall(tokio::time::Interval),
+    Sim(SimTicker),
+}
+
+impl Ticker {
+    fn new(period: Duration, clock: Option<SimClock>) -> Self {
+        match clock {
+            Some(c) => Self::Sim(c.ticker(period)),
+            None => {
+                let mut t = tokio::time::interval(period);
+                t.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+                Self::Wall(t)
+            }
+        }
+    }
+
+    /// The next tick; its simulated time with `use_sim_time`.
+    async fn tick(&mut self) -> Option<u64> {
+        match self {
+            Self::Wall(t) => {
+                t.tick().await;
+                None
+            }
+            Self::Sim(t) => Some(t.tick().await),
         }
     }
 }

@@ -1,12 +1,15 @@
-//! The reward node's loop.
+//! The reward node's loop. With `use_sim_time` (realtime) it judges once
+//! per `control_period` of `/clock` time and stamps each reward with the
+//! `/clock` time it was judged at.
 
 use std::time::{Duration, Instant};
 
 use ros2_client::{Context, NodeOptions, Publisher};
-use snn_nav_config::{RewardParams, RewardTimeMode};
+use snn_nav_config::{LiveParams, Params, RewardParams, RewardTimeMode};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::Reward;
 use snn_nav_reward::{RewardConfigError, SensorJudge};
+use snn_nav_ros::clock::SimClock;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
@@ -31,6 +34,9 @@ pub enum RewardNodeError {
     /// Publishing failed.
     #[error(transparent)]
     Publish(#[from] snn_nav_ros::PublishError),
+    /// The parameters to serve are not the node's (or not valid).
+    #[error(transparent)]
+    Params(#[from] snn_nav_config::ConfigError),
 }
 
 /// The reward node, ready to run.
@@ -40,7 +46,8 @@ pub struct RewardNode {
     publisher: Publisher<Reward>,
     incoming: mpsc::Receiver<Result<SensorPart, Dropped>>,
     throttle: WarnThrottle,
-    _node: RosNode,
+    clock: Option<SimClock>,
+    node: RosNode,
 }
 
 impl RewardNode {
@@ -57,14 +64,30 @@ impl RewardNode {
         let (tx, incoming) = mpsc::channel(1024);
         subscribe_sensors(&mut node, &tx, &params.sensor_qos, |r| r)?;
         let publisher = node.publisher("reward", Reward::type_name(), qos::reliable())?;
+        let clock = params
+            .use_sim_time
+            .then(|| SimClock::subscribe(&mut node))
+            .transpose()?;
         Ok(Self {
             params,
             judge,
             publisher,
             incoming,
             throttle: WarnThrottle::new(Duration::from_secs(1)),
-            _node: node,
+            clock,
+            node,
         })
+    }
+
+    /// Serves the ROS 2 parameter services (see [`snn_nav_ros::params`])
+    /// over `tree`, the merged parameters the node was loaded from. The
+    /// reward node has no dynamic parameter: every set is refused as
+    /// read-only, and nothing reaches the loop.
+    pub fn serve_parameters(mut self, tree: Params) -> Result<Self, RewardNodeError> {
+        let live = LiveParams::<RewardParams>::new(tree)?;
+        // The server's task holds what it needs; no handle is kept.
+        snn_nav_ros::params::serve(&mut self.node, live, |_: &RewardParams| {})?;
+        Ok(self)
     }
 
     fn publish(&mut self, stamp: u64, readings: &[Reading; 4]) -> Result<(), RewardNodeError> {
@@ -87,7 +110,8 @@ impl RewardNode {
         let mut latest: [Option<(Instant, Reading, u64)>; 4] = [None; 4];
         let period = Duration::from_secs_f64(self.params.control_period);
         let timeout = Duration::from_secs_f64(self.params.sensor_timeout);
-        let mut ticker = tokio::time::interval(period);
+        let mut wall = tokio::time::interval(period);
+        let mut sim = self.clock.clone().map(|c| c.ticker(period));
         let realtime = self.params.time_mode == RewardTimeMode::Realtime;
         loop {
             tokio::select! {
@@ -107,11 +131,21 @@ impl RewardNode {
                         }
                     }
                 }
-                _ = ticker.tick(), if realtime => {
+                sim_ns = async {
+                    match &mut sim {
+                        Some(t) => Some(t.tick().await),
+                        None => {
+                            wall.tick().await;
+                            None
+                        }
+                    }
+                }, if realtime => {
                     let now = Instant::now();
                     if latest.iter().all(|l| l.is_some_and(|(t, _, _)| now.duration_since(t) <= timeout)) {
                         let parts = latest.map(|l| l.expect("checked").1);
-                        let stamp = latest.iter().filter_map(|l| l.map(|x| x.2)).max().unwrap_or(0);
+                        let stamp = sim_ns.unwrap_or_else(|| {
+                            latest.iter().filter_map(|l| l.map(|x| x.2)).max().unwrap_or(0)
+                        });
                         self.publish(stamp, &parts)?;
                     }
                 }

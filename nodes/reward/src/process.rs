@@ -13,14 +13,13 @@ pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
     let Some(p) = NodeProcess::from_args("snn-nav-reward", "reward", args)? else {
         return Ok(());
     };
-    let params = snn_nav_config::load::<RewardParams>(
-        &p.namespace,
-        &p.name,
-        &p.ros.params_files,
-        &p.ros.params,
-    )?;
+    let files = snn_nav_config::load::read_files(&p.ros.params_files)?;
+    let tree =
+        snn_nav_config::load::tree::<RewardParams>(&p.namespace, &p.name, &files, &p.ros.params)?;
+    let params = snn_nav_config::load::typed::<RewardParams>(&tree)?;
     p.run(|ctx, p| async move {
-        let node = RewardNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
+        let node = RewardNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?
+            .serve_parameters(tree)?;
         node.run(snn_nav_ros::signals::shutdown()).await?;
         anyhow::Ok(())
     })

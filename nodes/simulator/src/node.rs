@@ -59,6 +59,9 @@ pub enum SimulatorError {
     /// Publishing failed.
     #[error(transparent)]
     Publish(#[from] snn_nav_ros::PublishError),
+    /// The parameters to serve are not the node's (or not valid).
+    #[error(transparent)]
+    Params(#[from] snn_nav_config::ConfigError),
 }
 
 /// Requests from whoever runs the node in-process (the launcher, tests).
@@ -78,6 +81,9 @@ pub enum Control {
         /// `None`: the node's configured `world.episode.timeout`.
         timeout_s: Option<f64>,
     },
+    /// New parameters, accepted by the parameter services: the dynamic
+    /// one (`realtime_factor`) takes effect at once.
+    Reconfigure(Box<SimulatorParams>),
     /// Stop the node's loop.
     Shutdown,
 }
@@ -212,6 +218,9 @@ pub struct SimulatorNode {
     active: bool,
     status: tokio::sync::watch::Sender<SimulatorStatus>,
     exit_when_done: bool,
+    /// A sender of the control channel that does not keep it open, for
+    /// the parameter server.
+    control_tx: mpsc::WeakUnboundedSender<Control>,
 }
 
 fn read_scenarios(path: &str) -> Result<ScenarioSet, SimulatorError> {
@@ -336,6 +345,7 @@ impl SimulatorNode {
                 active,
                 status,
                 exit_when_done: false,
+                control_tx: ctl_tx.downgrade(),
             },
             SimulatorHandle {
                 tx: ctl_tx,
@@ -386,8 +396,31 @@ impl SimulatorNode {
                 });
                 Ok(true)
             }
+            Some(Control::Reconfigure(p)) => {
+                // Only realtime_factor is dynamic; the loop re-reads it.
+                self.params.realtime_factor = p.realtime_factor;
+                info!(realtime_factor = p.realtime_factor, "parameters applied");
+                Ok(true)
+            }
             Some(Control::Shutdown) | None => Ok(false),
         }
+    }
+
+    /// Serves the ROS 2 parameter services (see [`snn_nav_ros::params`])
+    /// over `tree`, the merged parameters the node was loaded from; an
+    /// accepted `realtime_factor` paces the realtime loop from then on.
+    pub fn serve_parameters(
+        mut self,
+        tree: snn_nav_config::Params,
+    ) -> Result<Self, SimulatorError> {
+        let live = snn_nav_config::LiveParams::<SimulatorParams>::new(tree)?;
+        let tx = self.control_tx.clone();
+        snn_nav_ros::params::serve(&mut self.node, live, move |p: &SimulatorParams| {
+            if let Some(tx) = tx.upgrade() {
+                let _ = tx.send(Control::Reconfigure(Box::new(p.clone())));
+            }
+        })?;
+        Ok(self)
     }
 
     /// Stops when the episode sequence is over (`episodes.count` reached)
@@ -581,10 +614,15 @@ impl SimulatorNode {
                         }
                     }
                     c = self.control.recv() => {
+                        // New parameters change nothing of the frame
+                        // waiting for its command: keep waiting.
+                        let reconfigure = matches!(c, Some(Control::Reconfigure(_)));
                         if !self.control(c)? {
                             return Ok(());
                         }
-                        break None;
+                        if !reconfigure {
+                            break None;
+                        }
                     }
                     _ = tokio::time::sleep_until((waited + resend).into()) => {
                         self.summary.resends += 1;
@@ -607,11 +645,15 @@ impl SimulatorNode {
     }
 
     async fn run_realtime(&mut self) -> Result<(), SimulatorError> {
-        let p = &self.params;
-        let period = Duration::from_secs_f64(p.control_period / p.realtime_factor);
-        let watchdog = Duration::from_secs_f64(p.watchdog_timeout / p.realtime_factor);
-        let mut ticker = tokio::time::interval(period);
-        ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+        let pace = |p: &SimulatorParams| {
+            let period = Duration::from_secs_f64(p.control_period / p.realtime_factor);
+            let mut ticker = tokio::time::interval(period);
+            ticker.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+            let watchdog = Duration::from_secs_f64(p.watchdog_timeout / p.realtime_factor);
+            (ticker, watchdog)
+        };
+        let mut factor = self.params.realtime_factor;
+        let (mut ticker, mut watchdog) = pace(&self.params);
         let mut latest = Command::Stop;
         let mut last_cmd: Option<Instant> = None;
         let mut stopped_by_watchdog = true;
@@ -651,10 +693,15 @@ impl SimulatorNode {
                     }
                 }
                 c = self.control.recv() => {
+                    let reconfigure = matches!(c, Some(Control::Reconfigure(_)));
                     if !self.control(c)? {
                         return Ok(());
                     }
-                    if self.active {
+                    if self.params.realtime_factor != factor {
+                        factor = self.params.realtime_factor;
+                        (ticker, watchdog) = pace(&self.params);
+                    }
+                    if self.active && !reconfigure {
                         self.publish_current()?;
                     }
                 }

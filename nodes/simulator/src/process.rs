@@ -14,16 +14,18 @@ pub fn run_process(args: Vec<String>) -> anyhow::Result<()> {
     let Some(p) = NodeProcess::from_args("snn-nav-simulator", "simulator", args)? else {
         return Ok(());
     };
-    let params = snn_nav_config::load::<SimulatorParams>(
+    let files = snn_nav_config::load::read_files(&p.ros.params_files)?;
+    let tree = snn_nav_config::load::tree::<SimulatorParams>(
         &p.namespace,
         &p.name,
-        &p.ros.params_files,
+        &files,
         &p.ros.params,
     )?;
+    let params = snn_nav_config::load::typed::<SimulatorParams>(&tree)?;
     p.run(|ctx, p| async move {
         let (node, handle) =
             SimulatorNode::new(&ctx, &p.namespace, &p.name, p.ros.remaps.clone(), params)?;
-        let node = node.exit_when_done(true);
+        let node = node.exit_when_done(true).serve_parameters(tree)?;
         tokio::spawn(async move {
             snn_nav_ros::signals::shutdown().await;
             handle.send(Control::Shutdown);
