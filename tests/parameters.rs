@@ -4,7 +4,7 @@
 //! `/parameter_events`, and `use_sim_time` honoured by the brain and the
 //! reward node (their stamps follow `/clock`, not the wall clock).
 //!
-//! Loopback only; DDS domains 72, 74 and 75, one per test.
+//! Loopback only; DDS domains 72, 74, 75 and 76, one per test.
 
 mod common;
 
@@ -41,10 +41,18 @@ where
     Q: Message + Clone + 'static,
     R: Message + 'static,
 {
+    client_of(node, "/brain", service, ty)
+}
+
+fn client_of<Q, R>(node: &mut RosNode, server: &str, service: &str, ty: &str) -> Client<Q, R>
+where
+    Q: Message + Clone + 'static,
+    R: Message + 'static,
+{
     node.inner_mut()
         .create_client(
             ServiceMapping::Enhanced,
-            &Name::new("/brain", service).unwrap(),
+            &Name::new(server, service).unwrap(),
             &ServiceTypeName::new("rcl_interfaces", ty),
             qos::reliable(),
             qos::reliable(),
@@ -508,4 +516,70 @@ async fn reward_node_with_use_sim_time_stamps_and_ticks_on_clock() {
     robot_and_clock(&robot_ctx, clock.clone());
     stamps_follow_the_clock(&clock, &got).await;
     task.abort();
+}
+
+/// The simulator in a namespace: its services live under its fully
+/// qualified name, `realtime_factor` (its one dynamic parameter) is
+/// accepted within its rules and refused outside them.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn simulator_serves_its_parameters_under_its_namespace() {
+    use snn_nav_config::SimulatorParams;
+    use snn_nav_simulator_node::{Control, SimulatorNode};
+
+    const DOMAIN: u16 = 76;
+    let ctx = context(DOMAIN);
+    let o = ["time_mode:=realtime".to_owned()];
+    let tree =
+        snn_nav_config::load::tree::<SimulatorParams>("/robot1", "simulator", &[], &o).unwrap();
+    let p = snn_nav_config::load::typed::<SimulatorParams>(&tree).unwrap();
+    let (node, handle) = SimulatorNode::new(&ctx, "/robot1", "simulator", vec![], p).unwrap();
+    let task = tokio::spawn(node.serve_parameters(tree).unwrap().run());
+
+    let client_ctx = context(DOMAIN);
+    let mut me = client_node(&client_ctx, "/", "param_client");
+    let set: Client<SetParametersRequest, SetParametersResponse> = client_of(
+        &mut me,
+        "/robot1/simulator",
+        "set_parameters",
+        "SetParameters",
+    );
+    let get: Client<GetParametersRequest, GetParametersResponse> = client_of(
+        &mut me,
+        "/robot1/simulator",
+        "get_parameters",
+        "GetParameters",
+    );
+    let r = call(
+        &set,
+        SetParametersRequest {
+            parameter: vec![
+                param("realtime_factor", &ParamValue::Double(4.0)),
+                param("realtime_factor", &ParamValue::Double(-1.0)),
+                param("use_sim_time", &ParamValue::Bool(true)),
+            ],
+        },
+    )
+    .await
+    .results;
+    assert!(r[0].successful, "{r:?}");
+    assert!(
+        !r[1].successful && r[1].reason.contains("realtime_factor"),
+        "{r:?}"
+    );
+    assert!(
+        !r[2].successful && r[2].reason.contains("read-only"),
+        "{r:?}"
+    );
+    let got = call(
+        &get,
+        GetParametersRequest {
+            names: vec!["realtime_factor".into(), "use_sim_time".into()],
+        },
+    )
+    .await
+    .values;
+    assert_eq!(value(&got[0]), Some(ParamValue::Double(4.0)));
+    assert_eq!(value(&got[1]), Some(ParamValue::Bool(false)));
+    handle.send(Control::Shutdown);
+    task.await.unwrap().unwrap();
 }
