@@ -2,6 +2,8 @@
 //! waits, hand-built scenarios.
 #![allow(dead_code)]
 
+pub mod fastdds_peer;
+
 use std::time::{Duration, Instant};
 
 use ros2_client::{Context, NodeOptions};
