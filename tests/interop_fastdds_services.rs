@@ -179,7 +179,10 @@ async fn fastdds_receives_rosout_records_of_a_ros2_client_node() {
     for r in &recs {
         assert_eq!(r["name"], "scratch_logger");
         assert!(
-            r["file"].as_str().unwrap().ends_with("interop_fastdds_services.rs"),
+            r["file"]
+                .as_str()
+                .unwrap()
+                .ends_with("interop_fastdds_services.rs"),
             "{r}"
         );
         assert!(f(r, "line") > 0.0 && f(r, "stamp.sec") > 1.6e9, "{r}");

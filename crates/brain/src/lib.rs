@@ -131,16 +131,23 @@ pub enum BrainError {
     },
     /// The network refused an input (a bug upstream: inputs are checked).
     #[error("network input: {0}")]
-    Input(String),
+    Input(#[from] snn_nav_spiking::InputError),
     /// The network could not be built.
     #[error("network: {0}")]
-    Network(String),
+    Network(#[from] snn_nav_spiking::ConfigError),
     /// A reading is not usable.
     #[error("bad sensor input: {0}")]
     BadInput(String),
     /// A saved brain state could not be read (see [`state`]).
     #[error("brain state: {0}")]
     State(String),
+    /// A saved brain state's envelope is not a brain state of this version
+    /// (another kind, version, truncated or corrupt bytes).
+    #[error("brain state: {0}")]
+    StateEnvelope(#[from] snn_nav_persist::EnvelopeError),
+    /// A saved brain state's network does not decode or fit the config.
+    #[error("brain state: {0}")]
+    StateNetwork(#[from] snn_nav_spiking::StateError),
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -275,8 +282,7 @@ impl Brain {
     /// A brain in the training phase, from a validated config.
     pub fn new(cfg: BrainConfig, seed: u64) -> Result<Self, BrainError> {
         cfg.validate()?;
-        let net =
-            Network::new(&cfg.network, seed).map_err(|e| BrainError::Network(e.to_string()))?;
+        let net = Network::new(&cfg.network, seed)?;
         Self::with_network(cfg, net, seed)
     }
 
@@ -310,7 +316,7 @@ impl Brain {
     pub fn set_phase(&mut self, phase: Phase) -> Result<(), BrainError> {
         self.phase = phase;
         let std = self.phase_noise().neuron_std;
-        let inp = |e: snn_nav_spiking::InputError| BrainError::Input(e.to_string());
+        let inp = BrainError::Input;
         self.net
             .set_noise(self.groups.motor_pop, Noise { mean: 0.0, std })
             .map_err(inp)?;
@@ -361,7 +367,7 @@ impl Brain {
         let std = self.phase_noise().neuron_std;
         self.net
             .set_noise(self.groups.motor_pop, Noise { mean: 0.0, std })
-            .map_err(|e| BrainError::Input(e.to_string()))
+            .map_err(BrainError::Input)
     }
 
     /// The current phase.
@@ -374,7 +380,7 @@ impl Brain {
         if input.range.iter().any(|r| r.is_nan()) {
             return Err(BrainError::BadInput("NaN ultrasonic range".into()));
         }
-        let inp = |e: snn_nav_spiking::InputError| BrainError::Input(e.to_string());
+        let inp = BrainError::Input;
         if self.phase == Phase::Train {
             let l = &self.cfg.learning;
             let r = f64::from(reward) * l.reward_scale;

@@ -132,8 +132,7 @@ impl Brain {
     /// which, never a panic.
     pub fn decode(cfg: BrainConfig, bytes: &[u8]) -> Result<Brain, BrainError> {
         cfg.validate()?;
-        let payload = snn_nav_persist::open(bytes, KIND, VERSION)
-            .map_err(|e| BrainError::State(e.to_string()))?;
+        let payload = snn_nav_persist::open(bytes, KIND, VERSION)?;
         let mut r = Reader {
             bytes: payload,
             pos: 0,
@@ -165,8 +164,7 @@ impl Brain {
                 payload.len() - r.pos
             )));
         }
-        let net = Network::decode_matching(net_bytes, &cfg.network)
-            .map_err(|e| BrainError::State(e.to_string()))?;
+        let net = Network::decode_matching(net_bytes, &cfg.network)?;
         let groups = Groups::find(&cfg, &net)?;
         // No `set_phase` here: the network's noise and learning mode are
         // part of its state, and a phase switch would also restart the
