@@ -6,6 +6,11 @@
 # interop tests), so it works on a fresh clone.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# A CI clone builds everything once: incremental compilation only costs
+# time there (and target space), so it is off under CI.
+if [[ -n "${CI:-}" ]]; then
+  export CARGO_INCREMENTAL=0
+fi
 scripts/setup-python.sh
 scripts/setup-fastdds.sh
 cargo fmt --all -- --check
