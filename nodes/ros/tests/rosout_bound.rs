@@ -18,7 +18,11 @@ const DOMAIN: u16 = 171;
 fn wait_for(what: &str, limit: Duration, f: impl Fn() -> bool) {
     let t0 = Instant::now();
     while !f() {
-        assert!(t0.elapsed() < limit, "timed out waiting for {what}");
+        assert!(
+            t0.elapsed() < limit,
+            "timed out waiting for {what}: {:?}",
+            rosout::stats()
+        );
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -59,7 +63,10 @@ fn a_late_joiner_gets_at_most_the_depth() {
         "logging blocked: 20000 records took {:?}",
         flood.elapsed()
     );
-    wait_for("the queue to drain", Duration::from_secs(10), || {
+    // A guard, not a timing check: on a loaded machine the publishing
+    // thread can take a while to work through its queue (CI once exceeded
+    // 10 s), and the records are accounted for all the same.
+    wait_for("the queue to drain", Duration::from_secs(60), || {
         let s = rosout::stats();
         s.published + s.dropped_queue_full + s.dropped_rate + s.write_failed >= i
     });
