@@ -23,6 +23,26 @@ use serde_yaml_ng::Value;
 use crate::error::ConfigError;
 use crate::file::Params;
 
+/// `sensor_qos.reliability` of the nodes that subscribe to the sensors
+/// (brain, reward node); the simulator, which publishes them, declares its
+/// own.
+pub(crate) const SENSOR_QOS_RELIABILITY: Declaration = Declaration::new(
+    "sensor_qos.reliability",
+    ParamType::String,
+    "",
+    "Reliability of the sensor topics: best_effort matches every writer, reliable matches only reliable writers",
+)
+.constraints("one of: best_effort, reliable");
+
+/// `sensor_qos.depth` of the nodes that subscribe to the sensors.
+pub(crate) const SENSOR_QOS_DEPTH: Declaration = Declaration::new(
+    "sensor_qos.depth",
+    ParamType::Integer,
+    "",
+    "History depth (keep last) of the sensor topics",
+)
+.range(1.0, 10000.0);
+
 /// A parameter's type, as ROS 2 types parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ParamType {

@@ -40,20 +40,8 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "",
         "Frame id of the published reward",
     ),
-    D::new(
-        "sensor_qos.reliability",
-        T::String,
-        "",
-        "Reliability of the sensor topics: best_effort matches every writer, reliable matches only reliable writers",
-    )
-    .constraints("one of: best_effort, reliable"),
-    D::new(
-        "sensor_qos.depth",
-        T::Integer,
-        "",
-        "History depth (keep last) of the sensor topics",
-    )
-    .range(1.0, 10000.0),
+    super::SENSOR_QOS_RELIABILITY,
+    super::SENSOR_QOS_DEPTH,
     D::new(
         "rule.target_colour.r",
         T::Double,
