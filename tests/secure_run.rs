@@ -22,6 +22,7 @@ use snn_nav_launcher::{dds, secure};
 use snn_nav_msgs::geometry_msgs::{Twist, Vector3};
 use snn_nav_msgs::msg::Reward;
 use snn_nav_ros::{DdsScope, qos};
+use snn_nav_testkit::discovered_endpoints;
 
 const DOMAIN: u16 = 59;
 const TWIST_DDS: &str = "geometry_msgs::msg::dds_::Twist_";
@@ -114,22 +115,7 @@ fn intrude(stop: Arc<AtomicBool>) -> Seen {
         }
         std::thread::sleep(Duration::from_millis(10));
     }
-    seen.endpoints = intruder
-        .discovered_readers()
-        .iter()
-        .map(|r| {
-            (
-                r.reader_proxy.remote_reader_guid,
-                r.subscription_topic_data.topic_name().clone(),
-            )
-        })
-        .chain(intruder.discovered_writers().iter().map(|w| {
-            (
-                w.writer_proxy.remote_writer_guid,
-                w.publication_topic_data.topic_name.clone(),
-            )
-        }))
-        .collect();
+    seen.endpoints = discovered_endpoints(&intruder);
     seen
 }
 

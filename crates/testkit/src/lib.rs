@@ -264,6 +264,26 @@ pub fn own_udp_sockets() -> Vec<SocketAddr> {
     found
 }
 
+/// The remote user endpoints `dp` has discovered, readers and writers, as
+/// (GUID, topic name): what a participant knows of the others' topics.
+pub fn discovered_endpoints(dp: &rustdds::DomainParticipant) -> Vec<(rustdds::GUID, String)> {
+    dp.discovered_readers()
+        .iter()
+        .map(|r| {
+            (
+                r.reader_proxy.remote_reader_guid,
+                r.subscription_topic_data.topic_name().clone(),
+            )
+        })
+        .chain(dp.discovered_writers().iter().map(|w| {
+            (
+                w.writer_proxy.remote_writer_guid,
+                w.publication_topic_data.topic_name.clone(),
+            )
+        }))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

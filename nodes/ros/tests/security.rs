@@ -23,7 +23,7 @@ use rustdds::{DomainParticipant, GUID, QosPolicies, RTPSEntity, TopicKind};
 use serde::{Deserialize, Serialize};
 use snn_nav_ros::security::{self, SecurityError, SecurityOptions, SecurityStatus, Strategy};
 use snn_nav_ros::{DdsScope, RosNode, qos};
-use snn_nav_testkit::{Running, inspect, repo_root};
+use snn_nav_testkit::{Running, discovered_endpoints, inspect, repo_root};
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct Vector3 {
@@ -337,22 +337,7 @@ fn unauthenticated_and_foreign_participants_neither_see_nor_drive_the_robot() {
     // publications and subscriptions travel on the secure discovery
     // channel only.
     let control_guid = control.guid();
-    let remote: Vec<(GUID, String)> = intruder
-        .discovered_readers()
-        .iter()
-        .map(|r| {
-            (
-                r.reader_proxy.remote_reader_guid,
-                r.subscription_topic_data.topic_name().clone(),
-            )
-        })
-        .chain(intruder.discovered_writers().iter().map(|w| {
-            (
-                w.writer_proxy.remote_writer_guid,
-                w.publication_topic_data.topic_name.clone(),
-            )
-        }))
-        .collect();
+    let remote = discovered_endpoints(&intruder);
     assert!(
         remote
             .iter()
