@@ -11,8 +11,11 @@
 //! value, are the network's busiest. The machine is shared: compare the
 //! figures of one run, not figures across runs.
 
+mod common;
+
 use std::time::Instant;
 
+use common::{median, training_only};
 use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::dds;
@@ -20,24 +23,10 @@ use snn_nav_launcher::dds;
 const SIM_S: f64 = 200.0;
 const REPS: usize = 3;
 
-fn configs() -> Configs {
-    let overrides = [
-        format!("launcher:protocol.train.sim_seconds:={SIM_S}"),
-        "launcher:protocol.test.episodes:=0".to_owned(),
-        "launcher:protocol.record.raster_seconds:=0.0".to_owned(),
-    ];
-    Configs::load(&[], &overrides).expect("shipped configs")
-}
-
-fn median(mut v: Vec<f64>) -> (f64, f64, f64) {
-    v.sort_by(f64::total_cmp);
-    (v[v.len() / 2], v[0], v[v.len() - 1])
-}
-
 fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` passes nothing
     // useful either: always run, it is short.
-    let c = configs();
+    let c = training_only(SIM_S);
     let in_process = |c: &Configs| -> Vec<f64> {
         (0..REPS)
             .map(|_| {

@@ -9,31 +9,19 @@
 //! included. The keystore is made once, outside the timing. The machine is
 //! shared: compare the figures of one run.
 
+mod common;
+
 use std::time::Instant;
 
-use snn_nav_config::Configs;
+use common::{median, training_only};
 use snn_nav_launcher::{dds, secure};
 use snn_nav_ros::security::SecurityOptions;
 
 const SIM_S: f64 = 100.0;
 const REPS: u16 = 3;
 
-fn configs() -> Configs {
-    let overrides = [
-        format!("launcher:protocol.train.sim_seconds:={SIM_S}"),
-        "launcher:protocol.test.episodes:=0".to_owned(),
-        "launcher:protocol.record.raster_seconds:=0.0".to_owned(),
-    ];
-    Configs::load(&[], &overrides).expect("shipped configs")
-}
-
-fn median(mut v: Vec<f64>) -> (f64, f64, f64) {
-    v.sort_by(f64::total_cmp);
-    (v[v.len() / 2], v[0], v[v.len() - 1])
-}
-
 fn main() {
-    let c = configs();
+    let c = training_only(SIM_S);
     let ks = tempfile::tempdir().expect("temporary folder");
     let secured = secure::throwaway_keystore(&ks.path().join("keystore"), "/").expect("keystore");
     let run = |domain: u16, security: &SecurityOptions| -> f64 {
