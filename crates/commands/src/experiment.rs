@@ -133,7 +133,7 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         store
             .save(payload)
             .map(|_| ())
-            .map_err(|e| ExperimentError::Checkpoint(e.to_string()))
+            .map_err(ExperimentError::CheckpointWrite)
     };
     let checkpoints = if store.is_some() {
         stop_on_signals()?;

@@ -260,7 +260,7 @@ impl TrainCheckpoint {
             .ok()
             .and_then(|n| rest.split_at_checked(n))
             .ok_or_else(|| bad(format!("header of {len} bytes truncated")))?;
-        let h: Header = serde_json::from_slice(json).map_err(|e| bad(format!("header: {e}")))?;
+        let h: Header = serde_json::from_slice(json).map_err(ExperimentError::CheckpointHeader)?;
         Ok(Self {
             controller: h.controller,
             mark: h.mark,

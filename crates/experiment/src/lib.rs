@@ -52,9 +52,15 @@ pub enum ExperimentError {
         /// What went wrong.
         message: String,
     },
-    /// A training checkpoint could not be written or resumed from.
+    /// A training checkpoint is malformed, or belongs to another run.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// A training checkpoint's header is not valid JSON.
+    #[error("checkpoint: header")]
+    CheckpointHeader(#[source] serde_json::Error),
+    /// A training checkpoint could not be written.
+    #[error("checkpoint: could not be written")]
+    CheckpointWrite(#[source] snn_nav_persist::PersistError),
     /// The run was asked to stop and has written a checkpoint to resume
     /// from ([`checkpoint::Checkpoints::stop`]).
     #[error("stopped at training episode {episode}, after writing a checkpoint to resume from")]
