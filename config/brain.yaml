@@ -55,6 +55,15 @@ brain:
       # to 0 at stop_range. It never turns; every baseline runs behind it too.
       slow_range: 0.6               # m
       stop_range: 0.2               # m
+      # The robot's limits (TurtleBot3 Burger; keep equal to the simulator's
+      # robot section): a command beyond any is scaled down as a whole,
+      # keeping its turning radius, so the robot's driver never has to clamp.
+      limits:
+        max_linear: 0.22            # m/s, the driver's largest forward speed
+        max_angular: 2.84           # rad/s, the driver's largest turn rate
+        wheel_radius: 0.033         # m
+        axle_length: 0.160          # m, distance between the wheels
+        max_wheel_speed: 6.67       # rad/s, either direction
     exploration:
       motor_bias: 3.0               # constant current into every motor neuron (both phases)
       train:                        # motor babbling, so the robot tries turns

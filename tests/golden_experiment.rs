@@ -4,6 +4,11 @@
 //! single result. serde_json writes every f64 so that it reads back to the
 //! same bits, so equal text means equal numbers.
 //!
+//! Regenerated once since, when the brain began to limit its own commands
+//! to the robot's (`decoding.limits`): the same uniform scaling the
+//! simulator applied before, now done on the twist instead of the wheel
+//! speeds, so it moved one path length by 9e-16 m and nothing else.
+//!
 //! The file was written by
 //!
 //! ```text

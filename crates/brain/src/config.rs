@@ -114,6 +114,50 @@ pub struct DecodingConfig {
     /// can always turn away on the spot (a circular robot turning in place
     /// cannot hit anything).
     pub stop_range: f64,
+    /// The robot's own limits: no command exceeds them.
+    pub limits: CommandLimits,
+}
+
+/// What the robot (its driver, its motors) can do. A command beyond any of
+/// these is scaled down as a whole, linear and angular by the same factor,
+/// so that its turning radius is kept: the law the simulator applies to a
+/// command beyond its wheels (`snn_nav_world::World::set_twist`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CommandLimits {
+    /// Largest forward or backward speed (m/s) the driver accepts.
+    pub max_linear: f64,
+    /// Largest turn rate (rad/s) the driver accepts.
+    pub max_angular: f64,
+    /// Wheel radius (m), to turn a twist into wheel speeds.
+    pub wheel_radius: f64,
+    /// Distance between the wheels (m).
+    pub axle_length: f64,
+    /// Largest wheel angular speed (rad/s), either direction.
+    pub max_wheel_speed: f64,
+}
+
+impl CommandLimits {
+    /// The factor in (0, 1] that brings the twist (`linear` m/s, `angular`
+    /// rad/s) within every limit; exactly 1 when it is within them already.
+    pub fn scale(&self, linear: f64, angular: f64) -> f64 {
+        // The wheel speeds as the simulator computes them from a twist.
+        let half = 0.5 * angular * self.axle_length;
+        let wheel = ((linear - half) / self.wheel_radius)
+            .abs()
+            .max(((linear + half) / self.wheel_radius).abs());
+        let mut k: f64 = 1.0;
+        for (value, max) in [
+            (linear.abs(), self.max_linear),
+            (angular.abs(), self.max_angular),
+            (wheel, self.max_wheel_speed),
+        ] {
+            if value > max {
+                k = k.min(max / value);
+            }
+        }
+        k
+    }
 }
 
 /// Random currents into the motor groups for one phase.
@@ -249,6 +293,18 @@ impl BrainConfig {
                     d.stop_range, d.slow_range
                 ),
             ));
+        }
+        let l = &d.limits;
+        for (field, v) in [
+            ("decoding.limits.max_linear", l.max_linear),
+            ("decoding.limits.max_angular", l.max_angular),
+            ("decoding.limits.wheel_radius", l.wheel_radius),
+            ("decoding.limits.axle_length", l.axle_length),
+            ("decoding.limits.max_wheel_speed", l.max_wheel_speed),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(field, format!("must be finite and > 0, got {v}")));
+            }
         }
         if !(d.smoothing.is_finite() && d.smoothing > 0.0 && d.smoothing <= 1.0) {
             return Err(err(

@@ -212,11 +212,19 @@ pub fn governor(range: [f32; 2], c: &DecodingConfig) -> f64 {
 }
 
 /// The command for a turn rate before limiting (rad/s) and the ranges: the
-/// governed base speed, the turn rate clamped to `max_angular`.
+/// governed base speed, the turn rate clamped to `max_angular`, then both
+/// scaled down together if the robot could not follow (`limits`).
 pub fn command(angular: f64, range: [f32; 2], c: &DecodingConfig) -> Action {
-    Action {
-        linear: c.base_speed * governor(range, c),
-        angular: angular.clamp(-c.max_angular, c.max_angular),
+    let linear = c.base_speed * governor(range, c);
+    let angular = angular.clamp(-c.max_angular, c.max_angular);
+    let k = c.limits.scale(linear, angular);
+    if k < 1.0 {
+        Action {
+            linear: linear * k,
+            angular: angular * k,
+        }
+    } else {
+        Action { linear, angular }
     }
 }
 

@@ -174,7 +174,32 @@ impl Configs {
             .world
             .validate()
             .map_err(|e| ConfigError::library("world (with launcher.obstacles)", e))?;
+        c.check_robot_limits()?;
         Ok(c)
+    }
+
+    /// The brain's idea of the robot (`decoding.limits`) must be the
+    /// simulated robot: otherwise it commands what the wheels cannot do
+    /// (and the simulator clamps), or less than they can.
+    fn check_robot_limits(&self) -> Result<(), ConfigError> {
+        let l = &self.brain.brain.decoding.limits;
+        let r = &self.sim.world.robot;
+        for (name, brain, sim) in [
+            ("wheel_radius", l.wheel_radius, r.wheel_radius),
+            ("axle_length", l.axle_length, r.axle_length),
+            ("max_wheel_speed", l.max_wheel_speed, r.max_wheel_speed),
+        ] {
+            if brain != sim {
+                return Err(ConfigError::invalid(
+                    format!("brain:decoding.limits.{name}"),
+                    format!(
+                        "{brain} differs from the simulated robot's world.robot.{name} ({sim}); \
+                         set both to the robot's value"
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The in-process experiment's setup.

@@ -56,7 +56,8 @@ impl fmt::Display for Outcome {
 /// What a motion command did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CommandReport {
-    /// Whether the command exceeded `robot.max_wheel_speed` and was scaled down.
+    /// Whether the command exceeded `robot.max_wheel_speed` (by more than
+    /// round-off) and was scaled down.
     pub clamped: bool,
     /// The wheel speeds now applied (rad/s); zero once the episode has ended.
     pub applied: WheelSpeeds,
@@ -649,8 +650,15 @@ impl World {
     }
 }
 
+/// How far (relative) a wheel speed may exceed its limit before the clamp
+/// is reported: a controller that limits its own twist to the wheels (as
+/// the brain does) lands on the limit only up to the round-off of the
+/// twist → wheel conversion. The speed is still clamped.
+const CLAMP_REPORT_TOLERANCE: f64 = 1e-9;
+
 /// Scales both wheels by one factor so the faster runs at `max`, if it
-/// exceeded it. Inputs are finite.
+/// exceeded it; reports it if it exceeded it by more than round-off. Inputs
+/// are finite.
 fn clamp_uniform(w: WheelSpeeds, max: f64) -> (WheelSpeeds, bool) {
     let m = w.left.abs().max(w.right.abs());
     if m <= max {
@@ -662,6 +670,6 @@ fn clamp_uniform(w: WheelSpeeds, max: f64) -> (WheelSpeeds, bool) {
             left: (w.left * k).clamp(-max, max),
             right: (w.right * k).clamp(-max, max),
         },
-        true,
+        m > max * (1.0 + CLAMP_REPORT_TOLERANCE),
     )
 }

@@ -277,6 +277,41 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints(">= 0")
     .dynamic(),
+    D::new(
+        "decoding.limits.max_linear",
+        T::Double,
+        "m/s",
+        "The robot's largest forward or backward speed; a command beyond any limit is scaled down as a whole (turning radius kept)",
+    )
+    .constraints("> 0"),
+    D::new(
+        "decoding.limits.max_angular",
+        T::Double,
+        "rad/s",
+        "The robot's largest turn rate",
+    )
+    .constraints("> 0"),
+    D::new(
+        "decoding.limits.wheel_radius",
+        T::Double,
+        "m",
+        "The robot's wheel radius, to turn a command into wheel speeds",
+    )
+    .constraints("> 0"),
+    D::new(
+        "decoding.limits.axle_length",
+        T::Double,
+        "m",
+        "The robot's distance between its wheels",
+    )
+    .constraints("> 0"),
+    D::new(
+        "decoding.limits.max_wheel_speed",
+        T::Double,
+        "rad/s",
+        "The robot's largest wheel angular speed, either direction",
+    )
+    .constraints("> 0"),
     // --- Exploration -------------------------------------------------------
     D::new(
         "exploration.motor_bias",
