@@ -2,7 +2,8 @@
 //! succeed and say where the ROS arguments and parameters are documented;
 //! a bad argument fails with one line naming it; the simulator run by hand
 //! with `episodes.count` ends by itself after those episodes, with a summary
-//! line, and exits 0.
+//! line, and exits 0; with the shipped brain it never has to clamp a
+//! command, and it warns when a brain commands more than the robot can do.
 
 use std::process::Command;
 use std::time::Duration;
@@ -97,4 +98,52 @@ fn simulator_ends_after_its_episodes_with_a_summary() {
         err.contains("2 episodes: 0 reached, 0 collided, 2 timed out"),
         "no summary line:\n{err}"
     );
+}
+
+/// The simulator and the brain as two processes in lockstep for two short
+/// episodes; returns the simulator's console.
+fn simulator_with_brain(domain: u16, brain_args: &[&str]) -> String {
+    let mut sim = node("simulator");
+    sim.env("ROS_DOMAIN_ID", domain.to_string()).args([
+        "--ros-args",
+        "-p",
+        "episodes.count:=2",
+        "-p",
+        "world.episode.timeout:=15.0",
+    ]);
+    let mut brain = node("brain");
+    brain.env("ROS_DOMAIN_ID", domain.to_string()).args([
+        "--ros-args",
+        "-p",
+        "require_reward:=false",
+    ]);
+    for a in brain_args {
+        brain.args(["-p", a]);
+    }
+    let mut sim = Running::spawn("simulator", sim, Duration::from_secs(120));
+    let mut brain = Running::spawn("brain", brain, Duration::from_secs(120));
+    let out = sim.wait().clone();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{:?}\n{err}", out.status);
+    assert!(err.contains("2 episodes:"), "no summary line:\n{err}");
+    brain.kill();
+    err
+}
+
+#[test]
+fn the_shipped_brain_stays_within_the_robots_limits_and_the_warning_means_it() {
+    // Shipped: the brain scales its own commands to the Burger's limits
+    // (decoding.limits), so the simulator never has to clamp.
+    let err = simulator_with_brain(187, &[]);
+    assert!(!err.contains("clamped"), "{err}");
+    // A brain told of a faster robot than the simulated one commands what
+    // the wheels cannot do, and the simulator says so.
+    let err = simulator_with_brain(
+        188,
+        &[
+            "decoding.limits.max_wheel_speed:=30.0",
+            "decoding.limits.max_linear:=1.0",
+        ],
+    );
+    assert!(err.contains("clamped"), "{err}");
 }
