@@ -97,7 +97,7 @@ pub struct Configs {
 
 /// The nodes whose parameters an experiment takes, in the order of
 /// `NODE:NAME:=VALUE` overrides.
-const NODES: [&str; 3] = ["simulator", "brain", "launcher"];
+pub const NODES: [&str; 3] = ["simulator", "brain", "launcher"];
 
 /// Splits `NODE:NAME:=VALUE` overrides by node.
 fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 3], ConfigError> {
@@ -125,8 +125,13 @@ impl Configs {
     /// Shipped defaults, then `files` (each holds sections for any of the
     /// three nodes, and at least one), then `NODE:NAME:=VALUE` overrides.
     pub fn load(files: &[String], overrides: &[String]) -> Result<Self, ConfigError> {
+        Self::from_files(&load::read_files(files)?, overrides)
+    }
+
+    /// [`Self::load`] with the parameter files already parsed (from text
+    /// kept elsewhere, as a sweep's study definition keeps it).
+    pub fn from_files(files: &[ParamFile], overrides: &[String]) -> Result<Self, ConfigError> {
         let [sim_o, brain_o, launcher_o] = split_overrides(overrides)?;
-        let files = load::read_files(files)?;
         if let Some(f) = files
             .iter()
             .find(|f| !NODES.iter().any(|n| f.has_node("/", n)))
