@@ -48,7 +48,10 @@ enum Command {
     /// outcomes as `run`).
     Experiment(experiment::ExperimentArgs),
     /// The in-process experiment over many training seeds in parallel:
-    /// mean and 95 % confidence interval.
+    /// mean and 95 % confidence interval. A study is the grid of settings
+    /// (--grid) x the seeds; `--shard K/N --out FILE` runs one share of it
+    /// (on another machine, a cluster task) and `--merge FILE...` combines
+    /// the shares into the whole study's table and --json.
     Sweep(sweep::SweepArgs),
 }
 

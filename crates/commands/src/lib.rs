@@ -4,7 +4,7 @@
 //! | module | command |
 //! |---|---|
 //! | [`experiment`] | `snn-nav experiment`: train and test in-process, resumable |
-//! | [`sweep`] | `snn-nav sweep`: many training seeds in parallel, mean and 95 % CI |
+//! | [`sweep`] | `snn-nav sweep`: many training seeds in parallel, mean and 95 % CI; grids of settings, shards and their merge |
 //! | [`figures`] | `snn-nav figures`: the figures from a results JSON |
 //! | [`probe`] | `snn-nav probe`: a neuron's spike train, a synapse's trajectory |
 //! | [`params`] | `snn-nav params`: every node's declared parameters as tables, Markdown or a parameter file |
