@@ -54,11 +54,9 @@ impl FromStr for GridAxis {
                 NODES.join(", ")
             ));
         }
-        let (name, values) = rest
-            .split_once(":=")
-            .or_else(|| rest.split_once('='))
-            .ok_or_else(usage)?;
-        let name = name.trim();
+        let eq = rest.find('=').ok_or_else(usage)?;
+        let (name, values) = (&rest[..eq], &rest[eq + 1..]);
+        let name = name.strip_suffix(':').unwrap_or(name).trim();
         if name.is_empty()
             || name.split('.').any(str::is_empty)
             || name.contains(char::is_whitespace)

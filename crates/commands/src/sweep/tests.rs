@@ -88,6 +88,11 @@ fn grid_axes_parse() {
         (b.param().as_str(), &b.values[..]),
         ("launcher:obstacles", &["3".to_owned()][..])
     );
+    let d: GridAxis = "brain:x=a:=b".parse().unwrap();
+    assert_eq!(
+        (d.name.as_str(), &d.values[..]),
+        ("x", &["a:=b".to_owned()][..])
+    );
     let c: GridAxis = "brain:x.y=[1, 2],[3, 4],'a,b'".parse().unwrap();
     assert_eq!(c.values, ["[1, 2]", "[3, 4]", "'a,b'"]);
     let s = grid::settings(&[a, b, c]);
