@@ -1,5 +1,6 @@
 //! The brain node over real DDS, fed by a Rust test client acting as the
-//! robot: silent sensors, invalid readings, phase switching, state files.
+//! robot: silent sensors, invalid readings, phase switching, state files,
+//! sensors slower than the control period (realtime).
 
 mod common;
 
@@ -321,4 +322,64 @@ async fn state_files_round_trip_and_other_shapes_are_refused() {
         .expect("a corrupt state must be refused")
         .to_string();
     assert!(err.contains("brain.state"), "{err}");
+}
+
+/// Realtime, as on a robot whose driver publishes slower than the brain's
+/// 10 ms period (10 and 20 Hz are common): the brain runs every period on
+/// the latest readings, so it commands ~100 times a second and drives
+/// between the readings instead of stopping for want of a fresh one.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn slow_sensors_are_held_between_readings_in_realtime() {
+    for (domain, hz) in [(189u16, 10u64), (190, 20)] {
+        let ctx = context(domain);
+        let p = params(&["time_mode:=realtime", "require_reward:=false"]);
+        let (brain, handle) = BrainNode::new(&ctx, "/", "brain", vec![], p).unwrap();
+        let task = tokio::spawn(brain.run());
+        let robot_ctx = context(domain);
+        let robot = FakeRobot::new(&robot_ctx);
+        let mut n = client_node(&robot_ctx, "/", "watcher");
+        let cmds = collect(
+            n.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())
+                .unwrap(),
+        );
+        let gap = Duration::from_millis(1000 / hz);
+        let mut t = 0u64;
+        let mut send = async |frames: u64| {
+            for _ in 0..frames {
+                t += 1_000_000_000 / hz;
+                robot.frame(t, f32::INFINITY, false);
+                tokio::time::sleep(gap).await;
+            }
+        };
+        // Until the brain drives (discovery and its first complete frame).
+        let deadline = Instant::now() + Duration::from_secs(10);
+        while !cmds.lock().unwrap().iter().any(|(_, m)| m.linear.x > 0.1) {
+            assert!(Instant::now() < deadline, "{hz} Hz: the brain never drove");
+            send(1).await;
+        }
+        let from = Instant::now();
+        let frames = 2 * hz;
+        send(frames).await;
+        let during: Vec<f64> = cmds
+            .lock()
+            .unwrap()
+            .iter()
+            .filter(|(at, _)| *at > from)
+            .map(|(_, m)| m.linear.x)
+            .collect();
+        handle.shutdown();
+        let summary = task.await.unwrap().unwrap();
+        // About 200 periods in those 2 s; well over one command per frame
+        // even on a loaded machine.
+        assert!(
+            during.len() as u64 >= 3 * frames,
+            "{hz} Hz: {} commands for {frames} frames",
+            during.len()
+        );
+        assert!(
+            during.iter().all(|v| *v > 0.1),
+            "{hz} Hz: never stopped between readings: {during:?}"
+        );
+        assert!(summary.ticks >= 3 * frames, "{hz} Hz: {summary:?}");
+    }
 }
