@@ -24,14 +24,15 @@ enum Command {
     Run(run::RunArgs),
     /// The experiment's figures (PNG and SVG) from `experiment --json`.
     Figures(figures::FiguresArgs),
-    /// Run one node as this process: `snn-nav node simulator|brain|reward
-    /// [--dds-interfaces ...] [--ros-args ...]` (the same as the
-    /// `snn-nav-simulator`, `snn-nav-brain` and `snn-nav-reward` binaries;
-    /// `snn-nav node brain --help` is the node's own help).
+    /// Run one node as this process: `snn-nav node
+    /// simulator|brain|reward|scan_to_range [--dds-interfaces ...]
+    /// [--ros-args ...]` (the same as the `snn-nav-simulator`,
+    /// `snn-nav-brain`, `snn-nav-reward` and `snn-nav-scan-to-range`
+    /// binaries; `snn-nav node brain --help` is the node's own help).
     #[command(disable_help_flag = true)]
     Node {
         /// Which node.
-        #[arg(value_parser = ["simulator", "brain", "reward"])]
+        #[arg(value_parser = ["simulator", "brain", "reward", "scan_to_range"])]
         which: String,
         /// Its arguments, `--ros-args` included.
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
@@ -63,7 +64,8 @@ fn main() -> ExitCode {
         Command::Node { which, args } => match which.as_str() {
             "simulator" => snn_nav_simulator_node::process::run_process(args.clone()),
             "brain" => snn_nav_brain_node::process::run_process(args.clone()),
-            _ => snn_nav_reward_node::process::run_process(args.clone()),
+            "reward" => snn_nav_reward_node::process::run_process(args.clone()),
+            _ => snn_nav_scan_node::process::run_process(args.clone()),
         },
         Command::Probe(args) => probe::run(args, &mut std::io::stdout().lock()),
         Command::Params(args) => params::run(args, &mut std::io::stdout().lock()),

@@ -26,7 +26,7 @@ fn node(which: &str) -> Command {
 
 #[test]
 fn help_and_version_exit_0_and_name_the_ros_arguments() {
-    for which in ["simulator", "brain", "reward"] {
+    for which in ["simulator", "brain", "reward", "scan_to_range"] {
         let out = node(which).arg("--help").output().unwrap();
         assert!(out.status.success(), "{which} --help: {:?}", out.status);
         let text = String::from_utf8_lossy(&out.stdout);

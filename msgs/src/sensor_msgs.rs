@@ -1,4 +1,4 @@
-//! `sensor_msgs`: range sensors.
+//! `sensor_msgs`: range sensors and laser scans.
 //!
 //! `sensor_msgs/msg/Range` has two layouts on the wire under one DDS type
 //! name: Jazzy's ends with `float32 variance`, Humble's (and every
@@ -176,3 +176,30 @@ mod tests {
         assert!(from_cdr::<Range>(&jb[..jb.len() - 8]).is_err());
     }
 }
+
+/// `sensor_msgs/msg/LaserScan`: one scan of a planar laser range-finder
+/// (angles CCW around z, zero along x; REP-117 for the special values).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
+pub struct LaserScan {
+    /// Acquisition time of the first ray; frame of the scanner.
+    pub header: Header,
+    /// Start angle of the scan [rad].
+    pub angle_min: f32,
+    /// End angle of the scan [rad].
+    pub angle_max: f32,
+    /// Angular distance between measurements [rad].
+    pub angle_increment: f32,
+    /// Time between measurements [s].
+    pub time_increment: f32,
+    /// Time between scans [s].
+    pub scan_time: f32,
+    /// Minimum valid range [m].
+    pub range_min: f32,
+    /// Maximum valid range [m].
+    pub range_max: f32,
+    /// Range data [m], one per ray from `angle_min`.
+    pub ranges: Vec<f32>,
+    /// Intensity data (device-specific units); may be empty.
+    pub intensities: Vec<f32>,
+}
+ros_message!(LaserScan, "sensor_msgs", "LaserScan");

@@ -19,11 +19,11 @@ use snn_nav_config::decl::{self, Declaration, ParamValue};
 use snn_nav_config::file::{ParamFile, Params, ROS_PARAMETERS};
 use snn_nav_config::load::{self, NodeParams};
 use snn_nav_config::{
-    BrainParams, ConfigError, Configs, LauncherParams, RewardParams, SimulatorParams,
+    BrainParams, ConfigError, Configs, LauncherParams, RewardParams, ScanParams, SimulatorParams,
 };
 
 /// The nodes, in the order of the docs.
-pub const NODES: [&str; 4] = ["simulator", "brain", "reward", "launcher"];
+pub const NODES: [&str; 5] = ["simulator", "brain", "reward", "scan_to_range", "launcher"];
 
 /// Options of `snn-nav params`.
 #[derive(Debug, Args)]
@@ -88,6 +88,7 @@ fn node(name: &str) -> anyhow::Result<Node> {
         "simulator" => node_of::<SimulatorParams>(),
         "brain" => node_of::<BrainParams>(),
         "reward" => node_of::<RewardParams>(),
+        "scan_to_range" => node_of::<ScanParams>(),
         "launcher" => node_of::<LauncherParams>(),
         other => bail!("unknown node {other:?} (one of {})", NODES.join(", ")),
     })
@@ -329,9 +330,9 @@ fn overrides_of(node: &str, overrides: &[String]) -> anyhow::Result<Vec<String>>
 /// The merged parameter tree of node `name`: for the simulator, the brain
 /// and the launcher, what `snn-nav experiment` loads (and refuses) with
 /// these files and overrides, the launcher's `obstacles` in the
-/// simulator's `world.obstacles.count` included; for the reward node, its
-/// shipped file, the files with a `reward` section and `reward:`
-/// overrides.
+/// simulator's `world.obstacles.count` included; for the reward and
+/// scan_to_range nodes, their shipped file, the files with their section
+/// and their `NODE:` overrides.
 fn merged(node: &Node, files: &[String], overrides: &[String]) -> anyhow::Result<Params> {
     let parsed = load::read_files(files)?;
     let with: Vec<ParamFile> = parsed
@@ -339,12 +340,15 @@ fn merged(node: &Node, files: &[String], overrides: &[String]) -> anyhow::Result
         .filter(|f| f.has_node("/", node.name))
         .collect();
     let mine = overrides_of(node.name, overrides)?;
-    if node.name == "reward" {
-        if let Some(o) = overrides.iter().find(|o| !o.starts_with("reward:")) {
-            bail!("bad override {o:?}: the reward node takes reward:NAME:=VALUE only");
+    // The nodes outside the experiment: their own file and overrides only.
+    if node.name == "reward" || node.name == "scan_to_range" {
+        let name = node.name;
+        let prefix = format!("{name}:");
+        if let Some(o) = overrides.iter().find(|o| !o.starts_with(&prefix)) {
+            bail!("bad override {o:?}: the {name} node takes {name}:NAME:=VALUE only");
         }
         if with.len() != files.len() {
-            bail!("every --params-file must hold a section for the reward node");
+            bail!("every --params-file must hold a section for the {name} node");
         }
         let tree = (node.tree)(&with, &mine)?;
         (node.validate)(&tree)?;

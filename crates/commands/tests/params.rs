@@ -5,7 +5,7 @@ use snn_nav_commands::params::{self, NODES};
 use snn_nav_config::decl::{self, ParamType};
 use snn_nav_config::file::ParamFile;
 use snn_nav_config::load::{self, NodeParams};
-use snn_nav_config::{BrainParams, LauncherParams, RewardParams, SimulatorParams};
+use snn_nav_config::{BrainParams, LauncherParams, RewardParams, ScanParams, SimulatorParams};
 
 #[test]
 fn docs_parameters_md_is_the_commands_output() {
@@ -134,5 +134,8 @@ fn yaml_is_the_merged_parameter_file() {
     let e = params::yaml("brain", &[], &["decoding.smoothing:=2.0".into()]).unwrap_err();
     assert!(format!("{e:#}").contains("NODE:NAME:=VALUE"), "{e:#}");
     assert!(params::yaml("reward", &[], &["brain:seed:=2".into()]).is_err());
-    assert_eq!(NODES.len(), 4);
+    assert!(params::yaml("scan_to_range", &[], &["reward:frame_id:=x".into()]).is_err());
+    let v = yaml_loads_back::<ScanParams>(&["scan_to_range:left.angle:=0.5".into()]);
+    assert!(v.contains(&("left.angle".into(), decl::ParamValue::Double(0.5))));
+    assert_eq!(NODES.len(), 5);
 }

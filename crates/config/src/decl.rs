@@ -16,6 +16,7 @@
 pub(crate) mod brain;
 pub(crate) mod launcher;
 pub(crate) mod reward;
+pub(crate) mod scan;
 pub(crate) mod simulator;
 
 use serde_yaml_ng::Value;

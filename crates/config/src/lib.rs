@@ -26,6 +26,7 @@ pub mod live;
 pub mod load;
 pub mod qos;
 pub mod reward;
+pub mod scan;
 pub mod shipped;
 pub mod simulator;
 
@@ -37,4 +38,5 @@ pub use live::LiveParams;
 pub use load::{NodeParams, load};
 pub use qos::{Reliability, SensorQos};
 pub use reward::{RewardParams, RewardTimeMode};
+pub use scan::{RadiationType, ScanParams, Sector};
 pub use simulator::{CmdVelType, EpisodeParams, Frames, RangeLayout, SimulatorParams, TimeMode};

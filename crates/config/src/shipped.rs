@@ -8,5 +8,7 @@ pub const SIMULATOR: &str = include_str!("../../../config/simulator.yaml");
 pub const BRAIN: &str = include_str!("../../../config/brain.yaml");
 /// `config/reward.yaml`.
 pub const REWARD: &str = include_str!("../../../config/reward.yaml");
+/// `config/scan_to_range.yaml`.
+pub const SCAN_TO_RANGE: &str = include_str!("../../../config/scan_to_range.yaml");
 /// `config/experiment.yaml`.
 pub const EXPERIMENT: &str = include_str!("../../../config/experiment.yaml");

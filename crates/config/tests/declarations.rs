@@ -7,7 +7,7 @@
 
 use snn_nav_config::decl::{self, Declaration, ParamType, ParamValue};
 use snn_nav_config::load::{self, NodeParams};
-use snn_nav_config::{BrainParams, LauncherParams, RewardParams, SimulatorParams};
+use snn_nav_config::{BrainParams, LauncherParams, RewardParams, ScanParams, SimulatorParams};
 
 /// Runs `f` for every node and fails with every problem it reports.
 fn for_every_node(f: fn(&str, &[Declaration], &dyn Loader) -> Vec<String>) {
@@ -26,6 +26,11 @@ fn for_every_node(f: fn(&str, &[Declaration], &dyn Loader) -> Vec<String>) {
         "reward",
         RewardParams::declarations(),
         &Node::<RewardParams>::new(),
+    ));
+    problems.extend(f(
+        "scan_to_range",
+        ScanParams::declarations(),
+        &Node::<ScanParams>::new(),
     ));
     problems.extend(f(
         "launcher",
@@ -340,6 +345,7 @@ fn dynamic_parameters_are_exactly_the_run_time_settable_ones() {
         ["realtime_factor"]
     );
     assert!(dynamic(RewardParams::declarations()).is_empty());
+    assert!(dynamic(ScanParams::declarations()).is_empty());
     assert!(dynamic(LauncherParams::declarations()).is_empty());
 }
 

@@ -84,6 +84,7 @@ pub fn all_types() -> Vec<TypeInfo> {
         TypeInfo::of::<geometry_msgs::TwistWithCovariance>(),
         TypeInfo::of::<nav_msgs::Odometry>(),
         TypeInfo::of::<sensor_msgs::Range>(),
+        TypeInfo::of::<sensor_msgs::LaserScan>(),
         TypeInfo::of::<rosgraph_msgs::Clock>(),
         TypeInfo::of::<rcl_interfaces::Log>(),
         TypeInfo::of::<msg::ColourReading>(),
