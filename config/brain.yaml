@@ -1,6 +1,7 @@
 # Parameters of the brain node (ROS 2 parameter file: `--params-file config/brain.yaml`).
 brain:
   ros__parameters:
+    robot: turtlebot3_burger        # robot profile (config/robots/NAME.yaml): turtlebot3_burger, epuck2, rosbot2
     # --- The node (crate snn-nav-brain-node) ---------------------------------
     # lockstep: one control period per complete sensor frame (same stamp), as
     # fast as it computes; realtime: one period per control_period of wall time.

@@ -3,6 +3,7 @@
 # in-process, `snn-nav sweep` over many seeds. ROS 2 parameter-file format.
 launcher:
   ros__parameters:
+    robot: turtlebot3_burger        # robot profile (config/robots/NAME.yaml): turtlebot3_burger, epuck2, rosbot2
     protocol:
       train:
         sim_seconds: 1000.0         # s (simulated), training budget (the paper: 1000 simulated seconds)

@@ -4,6 +4,7 @@
 # snn-nav-reward, struct SensorRewardConfig).
 reward:
   ros__parameters:
+    robot: turtlebot3_burger        # robot profile (config/robots/NAME.yaml): turtlebot3_burger, epuck2, rosbot2
     # lockstep: judge each frame once its four readings (same stamp) are in;
     # realtime: judge the latest readings every control period.
     time_mode: lockstep

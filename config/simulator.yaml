@@ -4,6 +4,7 @@
 # ROS 2 types them as double, not integer.
 simulator:
   ros__parameters:
+    robot: turtlebot3_burger        # robot profile (config/robots/NAME.yaml): turtlebot3_burger, epuck2, rosbot2
     # --- The node (crate snn-nav-simulator-node) -----------------------------
     # lockstep: the world advances one control period only after a command
     # answering the previous frame arrived (a learner runs as fast as it

@@ -44,6 +44,9 @@ pub struct CheckpointParams {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BrainNodeParams {
+    /// The robot profile (`config/robots/NAME.yaml`) laid under the
+    /// user's parameters (see [`crate::robot`]).
+    pub robot: String,
     /// Lockstep or realtime.
     pub time_mode: BrainTimeMode,
     /// Take time from `/clock` (simulated time) instead of the wall clock,
@@ -106,6 +109,7 @@ impl NodeParams for BrainParams {
 
     fn validate(&self) -> Result<(), ConfigError> {
         let n = &self.node;
+        crate::robot::check(&n.robot)?;
         for (name, v) in [
             ("control_period", n.control_period),
             ("sensor_timeout", n.sensor_timeout),

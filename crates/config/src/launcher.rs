@@ -18,6 +18,9 @@ use crate::simulator::SimulatorParams;
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LauncherParams {
+    /// The robot profile (`config/robots/NAME.yaml`) laid under the
+    /// user's parameters (see [`crate::robot`]).
+    pub robot: String,
     /// The experiment protocol.
     pub protocol: Protocol,
     /// Seed of the brain.
@@ -65,6 +68,7 @@ impl NodeParams for LauncherParams {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
+        crate::robot::check(&self.robot)?;
         self.protocol
             .validate()
             .map_err(|e| ConfigError::library("protocol", e))?;
@@ -99,14 +103,24 @@ pub struct Configs {
 /// `NODE:NAME:=VALUE` overrides.
 pub const NODES: [&str; 3] = ["simulator", "brain", "launcher"];
 
-/// Splits `NODE:NAME:=VALUE` overrides by node.
+/// Splits `NODE:NAME:=VALUE` overrides by node. `robot:=NAME` without a
+/// node selects the robot profile of all of them: an experiment has one
+/// robot.
 fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 3], ConfigError> {
     let mut out: [Vec<String>; 3] = Default::default();
     for o in overrides {
+        if o.split_once(":=")
+            .is_some_and(|(n, _)| n.trim() == crate::robot::PARAM)
+        {
+            for node in &mut out {
+                node.push(o.clone());
+            }
+            continue;
+        }
         let bad = |message: String| ConfigError::invalid(o.clone(), message);
         let Some((node, rest)) = o.split_once(':').filter(|(_, r)| r.contains(":=")) else {
             return Err(bad(format!(
-                "expected NODE:NAME:=VALUE with NODE one of {}",
+                "expected NODE:NAME:=VALUE with NODE one of {} (or robot:=NAME)",
                 NODES.join(", ")
             )));
         };
@@ -122,7 +136,8 @@ fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 3], ConfigError
 }
 
 impl Configs {
-    /// Shipped defaults, then `files` (each holds sections for any of the
+    /// Shipped defaults, then the robot profile (`robot:=NAME`, see
+    /// [`crate::robot`]), then `files` (each holds sections for any of the
     /// three nodes, and at least one), then `NODE:NAME:=VALUE` overrides.
     pub fn load(files: &[String], overrides: &[String]) -> Result<Self, ConfigError> {
         Self::from_files(&load::read_files(files)?, overrides)
@@ -179,8 +194,35 @@ impl Configs {
             .world
             .validate()
             .map_err(|e| ConfigError::library("world (with launcher.obstacles)", e))?;
+        c.check_same_robot()?;
         c.check_robot_limits()?;
         Ok(c)
+    }
+
+    /// The three nodes must have selected the same robot profile: a brain
+    /// scaled for one robot driving another is a mistake, and its numbers
+    /// alone would not say which.
+    fn check_same_robot(&self) -> Result<(), ConfigError> {
+        let l = &self.launcher.robot;
+        for (node, r) in [
+            ("simulator", &self.sim.robot),
+            ("brain", &self.brain.node.robot),
+        ] {
+            if r != l {
+                return Err(ConfigError::invalid(
+                    format!("{node}:robot"),
+                    format!(
+                        "{r:?} differs from launcher:robot ({l:?}); select the robot of all nodes with -p robot:=NAME"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The robot profile the experiment runs.
+    pub fn robot(&self) -> &str {
+        &self.launcher.robot
     }
 
     /// The brain's idea of the robot (`decoding.limits`) must be the

@@ -45,22 +45,36 @@ pub fn read_files(paths: &[String]) -> Result<Vec<ParamFile>, ConfigError> {
         .collect()
 }
 
-/// The merged tree of node `namespace`/`name`: shipped defaults, then
-/// `files` in order, then `overrides` in order. Every file must hold a
-/// section for the node.
+/// The merged tree of node `namespace`/`name`: shipped defaults, then the
+/// robot profile the result selects (its `robot` parameter, see
+/// [`crate::robot`]), then `files` in order, then `overrides` in order.
+/// Every file must hold a section for the node.
 pub fn tree<N: NodeParams>(
     namespace: &str,
     name: &str,
     files: &[ParamFile],
     overrides: &[String],
 ) -> Result<Params, ConfigError> {
-    let mut params = shipped::<N>()?;
-    for f in files {
-        params.merge(f.node_params(namespace, name)?);
-    }
-    for o in overrides {
-        params.apply_override(o)?;
-    }
+    let layer = |profile: Option<Params>| -> Result<Params, ConfigError> {
+        let mut params = shipped::<N>()?;
+        if let Some(p) = profile {
+            params.merge(p);
+        }
+        for f in files {
+            params.merge(f.node_params(namespace, name)?);
+        }
+        for o in overrides {
+            params.apply_override(o)?;
+        }
+        Ok(params)
+    };
+    // The user's layers decide which profile applies, and the profile goes
+    // under them: so merge once without it to learn the name, then again
+    // with it. The second merge selects the same name (the user's layers
+    // come last and a profile names itself), which the test below pins.
+    let robot = crate::robot::selected(&layer(None)?)?;
+    let params = layer(crate::robot::section(&robot, N::NODE)?)?;
+    debug_assert_eq!(crate::robot::selected(&params).ok(), Some(robot));
     Ok(params)
 }
 

@@ -26,6 +26,9 @@ pub enum RewardTimeMode {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RewardParams {
+    /// The robot profile (`config/robots/NAME.yaml`) laid under the
+    /// user's parameters (see [`crate::robot`]).
+    pub robot: String,
     /// Lockstep or realtime.
     pub time_mode: RewardTimeMode,
     /// Take time from `/clock` (simulated time) instead of the wall clock,
@@ -53,6 +56,7 @@ impl NodeParams for RewardParams {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
+        crate::robot::check(&self.robot)?;
         positive("control_period", self.control_period)?;
         positive("sensor_timeout", self.sensor_timeout)?;
         self.sensor_qos.validate()?;

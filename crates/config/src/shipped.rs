@@ -10,3 +10,18 @@ pub const BRAIN: &str = include_str!("../../../config/brain.yaml");
 pub const REWARD: &str = include_str!("../../../config/reward.yaml");
 /// `config/experiment.yaml`.
 pub const EXPERIMENT: &str = include_str!("../../../config/experiment.yaml");
+
+/// The robot profiles of `config/robots/`, by name (the value of the
+/// `robot` parameter), the default first. Compiled in so that a node run
+/// from any directory finds them; see [`crate::robot`].
+pub const ROBOTS: [(&str, &str); 3] = [
+    (
+        "turtlebot3_burger",
+        include_str!("../../../config/robots/turtlebot3_burger.yaml"),
+    ),
+    ("epuck2", include_str!("../../../config/robots/epuck2.yaml")),
+    (
+        "rosbot2",
+        include_str!("../../../config/robots/rosbot2.yaml"),
+    ),
+];

@@ -86,6 +86,9 @@ pub struct EpisodeParams {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulatorParams {
+    /// The robot profile (`config/robots/NAME.yaml`) laid under the
+    /// user's parameters (see [`crate::robot`]).
+    pub robot: String,
     /// Realtime or lockstep.
     pub time_mode: TimeMode,
     /// Declared as on every ROS 2 node; the simulator is the source of
@@ -133,6 +136,7 @@ impl NodeParams for SimulatorParams {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
+        crate::robot::check(&self.robot)?;
         positive("realtime_factor", self.realtime_factor)?;
         positive("control_period", self.control_period)?;
         positive("watchdog_timeout", self.watchdog_timeout)?;

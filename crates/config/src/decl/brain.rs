@@ -8,6 +8,13 @@ use crate::decl::{Declaration as D, ParamType as T};
 
 /// Every parameter of the brain node.
 pub(crate) static DECLARATIONS: &[D] = &[
+    D::new(
+        "robot",
+        T::String,
+        "",
+        "Robot profile laid over the shipped defaults and under --params-file and -p (config/robots/NAME.yaml: the robot's physical numbers)",
+    )
+    .constraints("one of: turtlebot3_burger, epuck2, rosbot2"),
     // --- The node's own settings -------------------------------------------
     D::new(
         "time_mode",
