@@ -85,7 +85,7 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         namespace: args.namespace.clone(),
         security,
     };
-    let result = dds::run_dds_blocking(&c, &place, args.quiet)?;
+    let (result, net) = dds::run_dds_trained_blocking(&c, &place, args.quiet)?;
     let wall = t0.elapsed().as_secs_f64();
     let sim = result.train.sim_seconds + result.test.sim_seconds;
     report::episode_limits(out, &c)?;
@@ -95,6 +95,7 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         "{sim:.0} simulated s over DDS in {wall:.1} wall s ({:.0}x real time)",
         sim / wall
     )?;
+    report::deploy(out, &c, &net, &args.out.join("brain.state"))?;
     report::finish(
         out,
         &c,

@@ -82,7 +82,7 @@ async fn a_pretrained_network_reaches_the_target_over_dds() {
     .await
     .unwrap();
     // The brain node's own state-file format.
-    snn_nav_brain_node::state::save_state(&state, brain.brain().network()).unwrap();
+    snn_nav_brain_node::state::save_state(&state, &c.brain, brain.brain().network()).unwrap();
     // A fresh brain node loads it and is tested over DDS.
     let c = Configs::load(
         &[],

@@ -38,6 +38,7 @@ pub mod config;
 pub mod hold;
 pub mod record;
 pub mod state;
+pub mod trained;
 
 use rand::SeedableRng;
 use rand_distr::{Distribution, Normal};

@@ -53,6 +53,31 @@ pub struct ExperimentArgs {
     /// Go on from the newest good checkpoint in `--checkpoint-dir`.
     #[arg(long, requires = "checkpoint_dir")]
     pub resume: bool,
+    /// Write the trained network here, for the brain node's `state_file`
+    /// (default: `brain.state` beside `--out`, else
+    /// `results/brain.state`).
+    #[arg(long, conflicts_with = "no_state")]
+    pub state: Option<PathBuf>,
+    /// Do not write the trained network.
+    #[arg(long)]
+    pub no_state: bool,
+}
+
+impl ExperimentArgs {
+    /// Where the trained network goes, if anywhere.
+    pub fn state_path(&self) -> Option<PathBuf> {
+        if self.no_state {
+            return None;
+        }
+        Some(self.state.clone().unwrap_or_else(|| {
+            let dir = match self.out.as_ref().and_then(|o| o.parent()) {
+                Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                Some(_) => PathBuf::from("."),
+                None => PathBuf::from("results"),
+            };
+            dir.join("brain.state")
+        }))
+    }
 }
 
 /// Set by SIGINT / SIGTERM while checkpointing.
@@ -176,6 +201,10 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     if args.json {
         serde_json::to_writer(&mut *out, &result)?;
         writeln!(out)?;
+        // Standard output holds the JSON alone.
+        if let Some(path) = args.state_path() {
+            report::deploy(&mut std::io::stderr(), &c, brain.brain().network(), &path)?;
+        }
     } else {
         report::episode_limits(out, &c)?;
         report::print_result(out, &result)?;
@@ -185,6 +214,78 @@ pub fn run(args: &ExperimentArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             "{sim:.0} simulated s in {wall:.1} wall s ({:.0}x real time)",
             sim / wall
         )?;
+        if let Some(path) = args.state_path() {
+            report::deploy(out, &c, brain.brain().network(), &path)?;
+        }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+    use snn_nav_brain::trained::{self, RobotRecord};
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: ExperimentArgs,
+    }
+
+    /// A short experiment writes the trained network with the robot it was
+    /// trained on, prints how to run it, and a brain for another robot that
+    /// loads it learns what differs, by name.
+    #[test]
+    fn an_experiment_deploys_its_trained_network() {
+        let dir = tempfile::tempdir().unwrap();
+        let results = dir.path().join("out").join("results.json");
+        let cli = Cli::parse_from([
+            "experiment",
+            "-p",
+            "launcher:protocol.train.sim_seconds:=3.0",
+            "-p",
+            "launcher:protocol.test.episodes:=1",
+            "-p",
+            "launcher:protocol.test.timeout:=2.0",
+            "-p",
+            "launcher:protocol.record.raster_seconds:=0.0",
+            "--out",
+            results.to_str().unwrap(),
+        ]);
+        let mut out = Vec::new();
+        run(&cli.args, &mut out).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let state = dir.path().join("out").join("brain.state");
+        assert!(
+            text.contains(&format!("trained network: {}", state.display())),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "snn-nav node brain --ros-args -p robot:=turtlebot3_burger -p state_file:="
+            ) && text.contains("-p phase:=test"),
+            "{text}"
+        );
+        let t = trained::decode(&snn_nav_persist::read_file(&state).unwrap()).unwrap();
+        let burger = Configs::load(&[], &[]).unwrap();
+        let recorded = t.robot.expect("a robot record");
+        assert_eq!(
+            recorded,
+            RobotRecord::of("turtlebot3_burger", &burger.brain.brain)
+        );
+        snn_nav_spiking::Network::decode_matching(&t.network, &burger.brain.brain.network)
+            .expect("the network the shipped brain runs");
+        let epuck = Configs::load(&[], &["robot:=epuck2".into()]).unwrap();
+        let diff = recorded.differences(&RobotRecord::of("epuck2", &epuck.brain.brain));
+        assert_eq!(
+            diff[0],
+            "robot profile trained \"turtlebot3_burger\", here \"epuck2\""
+        );
+        assert!(
+            diff.iter()
+                .any(|d| d == "decoding.limits.wheel_radius trained 0.033, here 0.0205"),
+            "{diff:?}"
+        );
+    }
 }

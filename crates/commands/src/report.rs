@@ -155,3 +155,35 @@ pub fn finish(
     }
     Ok(())
 }
+
+/// Writes the trained network `net` to `path` (atomically, as the brain
+/// node's `state_file` is written: the robot it was trained on recorded
+/// with it) and prints the command that runs it on the robot.
+pub fn deploy(
+    out: &mut dyn Write,
+    c: &Configs,
+    net: &snn_nav_spiking::Network,
+    path: &Path,
+) -> anyhow::Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let record = snn_nav_brain::trained::RobotRecord::of(c.robot(), &c.brain.brain);
+    snn_nav_persist::write_atomic(path, &snn_nav_brain::trained::encode(&record, net))?;
+    writeln!(out, "trained network: {}", path.display())?;
+    writeln!(out, "run it on the robot: {}", deploy_command(c, path))?;
+    Ok(())
+}
+
+/// The command that runs the trained network in `path` on a real robot:
+/// the brain node, frozen (`phase:=test`), on the wall clock, with the
+/// robot profile it was trained on. The path is made absolute so that the
+/// command works from any directory.
+pub fn deploy_command(c: &Configs, path: &Path) -> String {
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    format!(
+        "snn-nav node brain --ros-args -p robot:={} -p state_file:={} -p phase:=test -p time_mode:=realtime",
+        c.robot(),
+        abs.display()
+    )
+}

@@ -414,6 +414,7 @@ impl BrainNode {
         if !self.params.node.state_file.is_empty() {
             save_state(
                 Path::new(&self.params.node.state_file),
+                &self.params,
                 self.brain.network(),
             )?;
             info!(path = %self.params.node.state_file, "saved network state");
@@ -456,6 +457,7 @@ impl BrainNode {
                 } else {
                     save_state(
                         Path::new(&self.params.node.state_file),
+                        &self.params,
                         self.brain.network(),
                     )
                     .map_err(|e| e.to_string())

@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use snn_nav_brain::Brain;
+use snn_nav_brain::trained::{self, RobotRecord};
 use snn_nav_config::BrainParams;
 use snn_nav_persist::CheckpointStore;
 use snn_nav_spiking::{Network, NetworkConfig};
@@ -12,17 +13,48 @@ use tracing::{info, warn};
 
 use crate::node::BrainNodeError;
 
-/// Envelope kind of the brain's state files.
-pub const STATE_KIND: &str = "snn-nav/brain-network";
-/// Envelope version of the brain's state files.
-pub const STATE_VERSION: u32 = 1;
+/// Envelope kind of the brain's state files and checkpoints.
+pub const STATE_KIND: &str = trained::KIND;
+/// Envelope version of the brain's state files: the network and the robot
+/// it was trained on ([`snn_nav_brain::trained`]).
+pub const STATE_VERSION: u32 = trained::VERSION;
+/// Envelope version of the brain's checkpoints: the network alone (they
+/// resume the same node, whose robot is its own).
+pub const CHECKPOINT_VERSION: u32 = trained::VERSION_NETWORK_ONLY;
+
+/// The record of the robot the node's parameters describe.
+pub fn robot_record(params: &BrainParams) -> RobotRecord {
+    RobotRecord::of(&params.node.robot, &params.brain)
+}
 
 /// Loads the brain's network from a sealed state file; a network of
-/// another shape than `cfg` is refused.
-pub fn load_state(path: &Path, cfg: &NetworkConfig) -> Result<Network, BrainNodeError> {
-    let payload = snn_nav_persist::load(path, STATE_KIND, STATE_VERSION)
-        .map_err(|e| BrainNodeError::state(path, e))?;
-    decode_network(path, &payload, cfg)
+/// another shape than `params` is refused. A network trained on another
+/// robot than `params`' loads, with a warning naming what differs (the
+/// network may still serve, but its turns were learnt for other numbers).
+pub fn load_state(path: &Path, params: &BrainParams) -> Result<Network, BrainNodeError> {
+    let bytes = snn_nav_persist::read_file(path).map_err(|e| BrainNodeError::state(path, e))?;
+    let t = trained::decode(&bytes).map_err(|e| BrainNodeError::state(path, e))?;
+    let here = robot_record(params);
+    match &t.robot {
+        None => warn!(
+            path = %path.display(),
+            "the state file records no robot profile (an older file); assuming robot {:?}",
+            here.profile
+        ),
+        Some(r) => {
+            let diff = r.differences(&here);
+            if !diff.is_empty() {
+                warn!(
+                    path = %path.display(),
+                    "network trained on robot {:?}, loaded for robot {:?}: {}",
+                    r.profile,
+                    here.profile,
+                    diff.join("; ")
+                );
+            }
+        }
+    }
+    decode_network(path, &t.network, &params.brain.network)
 }
 
 fn decode_network(
@@ -33,9 +65,10 @@ fn decode_network(
     Network::decode_matching(payload, cfg).map_err(|e| BrainNodeError::state(path, e))
 }
 
-/// Saves the brain's network to a sealed state file, atomically.
-pub fn save_state(path: &Path, net: &Network) -> Result<(), BrainNodeError> {
-    snn_nav_persist::save(path, STATE_KIND, STATE_VERSION, &net.encode())
+/// Saves the brain's network to a sealed state file, atomically, with the
+/// robot of `params` it was trained on.
+pub fn save_state(path: &Path, params: &BrainParams, net: &Network) -> Result<(), BrainNodeError> {
+    snn_nav_persist::write_atomic(path, &trained::encode(&robot_record(params), net))
         .map_err(|e| BrainNodeError::state(path, e))
 }
 
@@ -43,7 +76,7 @@ pub fn save_state(path: &Path, net: &Network) -> Result<(), BrainNodeError> {
 pub fn checkpoint_store(params: &BrainParams) -> Option<CheckpointStore> {
     let c = &params.node.checkpoint;
     (!c.dir.is_empty())
-        .then(|| CheckpointStore::new(&c.dir, "brain", STATE_KIND, STATE_VERSION, c.keep))
+        .then(|| CheckpointStore::new(&c.dir, "brain", STATE_KIND, CHECKPOINT_VERSION, c.keep))
 }
 
 /// Writes a checkpoint of `net` into `store`.
@@ -64,7 +97,7 @@ pub fn initial_brain(
     let seed = params.node.seed;
     let state = Path::new(&params.node.state_file);
     if !params.node.state_file.is_empty() && state.exists() {
-        let net = load_state(state, &cfg.network)?;
+        let net = load_state(state, params)?;
         info!(path = %state.display(), "loaded network state");
         return Ok(Brain::with_network(cfg, net, seed)?);
     }

@@ -30,6 +30,7 @@ use snn_nav_ros::security::{self, SecurityOptions};
 use snn_nav_ros::{DdsScope, RosNode, dds, qos};
 use snn_nav_session::ScenarioSource;
 use snn_nav_simulator_node::{Control, SimulatorHandle, SimulatorNode};
+use snn_nav_spiking::Network;
 use snn_nav_wire::episode::outcome_of_code;
 use snn_nav_wire::odometry::planar_pose;
 use snn_nav_wire::time::stamp_ns as stamp;
@@ -452,9 +453,19 @@ pub fn run_dds_blocking(
     place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
+    Ok(run_dds_trained_blocking(c, place, quiet)?.0)
+}
+
+/// [`run_dds_blocking`], also returning the brain node's network at the
+/// end (trained, then tested frozen): what `snn-nav run` deploys.
+pub fn run_dds_trained_blocking(
+    c: &Configs,
+    place: &Placement,
+    quiet: bool,
+) -> anyhow::Result<(ExperimentResult, Network)> {
     let _pinned = pin_as_configured(c)?;
     let rt = lockstep_runtime().context("starting the async runtime")?;
-    rt.block_on(run_dds(c, place, quiet))
+    rt.block_on(run_dds_trained(c, place, quiet))
 }
 
 /// Pins the calling thread, and the threads it creates from now on, to one
@@ -474,6 +485,15 @@ pub async fn run_dds(
     place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
+    Ok(run_dds_trained(c, place, quiet).await?.0)
+}
+
+/// [`run_dds`], also returning the brain node's network at the end.
+pub async fn run_dds_trained(
+    c: &Configs,
+    place: &Placement,
+    quiet: bool,
+) -> anyhow::Result<(ExperimentResult, Network)> {
     let p = &c.launcher.protocol;
     let mut r = start(c, place).await?;
     r.phase(
@@ -513,12 +533,18 @@ pub async fn run_dds(
         test.raster = take(Phase::Test);
         train.first_reward = records.first_reward.take();
     }
+    let Some(net) = r.brain.snapshot().await else {
+        bail!("the brain node stopped before its network could be read");
+    };
     r.stop().await?;
-    Ok(ExperimentResult {
-        controller: "snn".into(),
-        train,
-        test,
-    })
+    Ok((
+        ExperimentResult {
+            controller: "snn".into(),
+            train,
+            test,
+        },
+        net,
+    ))
 }
 
 /// The domain: `--domain`, else `ROS_DOMAIN_ID`, else [`DEFAULT_DOMAIN`].
