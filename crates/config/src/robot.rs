@@ -158,7 +158,8 @@ mod tests {
     fn every_profile_validates_for_every_node() {
         for name in names() {
             let o = format!("robot:={name}");
-            let c = Configs::load(&[], &[o.clone()]).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let c = Configs::load(&[], std::slice::from_ref(&o))
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
             assert_eq!(c.robot(), name);
             // What the brain commands is what the simulated wheels do.
             let l = &c.brain.brain.decoding.limits;
