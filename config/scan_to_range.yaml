@@ -5,6 +5,7 @@
 # without an ultrasonic pair can run the brain.
 scan_to_range:
   ros__parameters:
+    robot: turtlebot3_burger        # robot profile (config/robots/NAME.yaml): turtlebot3_burger, epuck2, rosbot2
     use_sim_time: false             # bool, accepted as every ROS 2 node does (the Range stamps are the scan's)
     # Each sector stands for one ultrasonic sensor: the rays whose angle
     # (REP-103: CCW from the scanner's x axis) lies within

@@ -35,6 +35,15 @@ pub(crate) const SENSOR_QOS_RELIABILITY: Declaration = Declaration::new(
 )
 .constraints("one of: best_effort, reliable");
 
+/// `robot` of every node: the robot profile under the user's parameters.
+pub(crate) const ROBOT: Declaration = Declaration::new(
+    "robot",
+    ParamType::String,
+    "",
+    "Robot profile laid over the shipped defaults and under --params-file and -p (config/robots/NAME.yaml: the robot's physical numbers)",
+)
+.constraints("one of: turtlebot3_burger, epuck2, rosbot2");
+
 /// `sensor_qos.depth` of the nodes that subscribe to the sensors.
 pub(crate) const SENSOR_QOS_DEPTH: Declaration = Declaration::new(
     "sensor_qos.depth",

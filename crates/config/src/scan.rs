@@ -37,6 +37,10 @@ pub enum RadiationType {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScanParams {
+    /// The robot profile (`config/robots/NAME.yaml`) laid under the
+    /// user's parameters (see [`crate::robot`]); a profile may set the
+    /// sectors for its scanner.
+    pub robot: String,
     /// Accepted as every ROS 2 node does; the Range stamps are the scan's.
     pub use_sim_time: bool,
     /// The sector published on `ultrasonic/left`.
@@ -61,6 +65,7 @@ impl NodeParams for ScanParams {
     }
 
     fn validate(&self) -> Result<(), ConfigError> {
+        crate::robot::check(&self.robot)?;
         for (side, s) in [("left", &self.left), ("right", &self.right)] {
             if !(s.angle.is_finite() && s.angle.abs() <= std::f64::consts::PI) {
                 return Err(ConfigError::invalid(

@@ -8,6 +8,7 @@ use crate::decl::{Declaration as D, ParamType as T};
 
 /// Every parameter of the brain node.
 pub(crate) static DECLARATIONS: &[D] = &[
+    super::ROBOT,
     // --- The node's own settings -------------------------------------------
     D::new(
         "time_mode",

@@ -8,6 +8,7 @@ use crate::decl::{Declaration as D, ParamType as T};
 
 /// Every parameter of the launcher.
 pub(crate) static DECLARATIONS: &[D] = &[
+    super::ROBOT,
     // --- The protocol ------------------------------------------------------
     D::new(
         "protocol.train.sim_seconds",

@@ -7,6 +7,7 @@ use crate::decl::{Declaration as D, ParamType as T};
 
 /// Every parameter of the reward node.
 pub(crate) static DECLARATIONS: &[D] = &[
+    super::ROBOT,
     D::new(
         "time_mode",
         T::String,

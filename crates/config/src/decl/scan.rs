@@ -6,6 +6,7 @@ use crate::decl::{Declaration as D, ParamType as T};
 
 /// Every parameter of the scan_to_range node.
 pub(crate) static DECLARATIONS: &[D] = &[
+    super::ROBOT,
     D::new(
         "use_sim_time",
         T::Bool,

@@ -94,6 +94,7 @@ const TARGET_COLOUR: [D; 4] = colour!(
 
 /// Every parameter of the simulator node.
 pub(crate) static DECLARATIONS: &[D] = &[
+    super::ROBOT,
     // --- The node's own settings -------------------------------------------
     D::new(
         "time_mode",
