@@ -165,3 +165,26 @@ mod tests {
         assert_eq!(Quaternion::default(), Quaternion::IDENTITY);
     }
 }
+
+/// `geometry_msgs/msg/Transform`: a translation and a rotation.
+#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Default)]
+pub struct Transform {
+    /// Translation [m].
+    pub translation: Vector3,
+    /// Rotation.
+    pub rotation: Quaternion,
+}
+ros_message!(Transform, "geometry_msgs", "Transform");
+
+/// `geometry_msgs/msg/TransformStamped`: the transform from
+/// `header.frame_id` (parent) to `child_frame_id`, as `/tf` carries it.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
+pub struct TransformStamped {
+    /// Stamp and parent frame.
+    pub header: Header,
+    /// Child frame.
+    pub child_frame_id: String,
+    /// Pose of the child frame in the parent frame.
+    pub transform: Transform,
+}
+ros_message!(TransformStamped, "geometry_msgs", "TransformStamped");

@@ -11,9 +11,11 @@
 //! |---|---|---|
 //! | [`builtin_interfaces`] | `builtin_interfaces` | `Time`, `Duration` |
 //! | [`std_msgs`] | `std_msgs` | `Header`, `Float32`, `Float64`, `String`, `ColorRGBA`, `MultiArrayDimension`, `MultiArrayLayout`, `Float64MultiArray` |
-//! | [`geometry_msgs`] | `geometry_msgs` | `Vector3`, `Point`, `Quaternion`, `Pose`, `PoseWithCovariance`, `Twist`, `TwistStamped`, `TwistWithCovariance` |
+//! | [`geometry_msgs`] | `geometry_msgs` | `Vector3`, `Point`, `Quaternion`, `Pose`, `PoseWithCovariance`, `Twist`, `TwistStamped`, `TwistWithCovariance`, `Transform`, `TransformStamped` |
 //! | [`nav_msgs`] | `nav_msgs` | `Odometry` |
-//! | [`sensor_msgs`] | `sensor_msgs` | `Range` (Jazzy layout, with `variance`) |
+//! | [`sensor_msgs`] | `sensor_msgs` | `Range` (Jazzy layout, with `variance`), `CompressedImage` |
+//! | [`tf2_msgs`] | `tf2_msgs` | `TFMessage` (`/tf`) |
+//! | [`visualization_msgs`] | `visualization_msgs` | `Marker`, `MarkerArray`, `UVCoordinate`, `MeshFile` |
 //! | [`rosgraph_msgs`] | `rosgraph_msgs` | `Clock` |
 //! | [`rcl_interfaces`] | `rcl_interfaces` | `Log` (`/rosout`) |
 //! | [`msg`] | `snn_nav_msgs` (this package) | `ColourReading`, `EpisodeEvent`, `Reward`, `GroupWeights`, `SpikeCounts` |
@@ -65,6 +67,8 @@ pub mod rcl_interfaces;
 pub mod rosgraph_msgs;
 pub mod sensor_msgs;
 pub mod std_msgs;
+pub mod tf2_msgs;
+pub mod visualization_msgs;
 
 /// A ROS 2 message type with its ROS identity.
 ///

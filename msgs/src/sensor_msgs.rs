@@ -176,3 +176,16 @@ mod tests {
         assert!(from_cdr::<Range>(&jb[..jb.len() - 8]).is_err());
     }
 }
+
+/// `sensor_msgs/msg/CompressedImage`: an encoded image (used inside
+/// `visualization_msgs/Marker` as its texture).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
+pub struct CompressedImage {
+    /// Stamp and camera frame.
+    pub header: Header,
+    /// Codec: `jpeg` or `png`.
+    pub format: String,
+    /// Encoded bytes.
+    pub data: Vec<u8>,
+}
+ros_message!(CompressedImage, "sensor_msgs", "CompressedImage");

@@ -17,7 +17,7 @@
 use serde::de::DeserializeOwned;
 use snn_nav_msgs::{
     Constant, RosMessage, builtin_interfaces, geometry_msgs, msg, nav_msgs, rcl_interfaces,
-    rosgraph_msgs, sensor_msgs, std_msgs,
+    rosgraph_msgs, sensor_msgs, std_msgs, tf2_msgs, visualization_msgs,
 };
 
 pub mod idl;
@@ -82,8 +82,16 @@ pub fn all_types() -> Vec<TypeInfo> {
         TypeInfo::of::<geometry_msgs::Twist>(),
         TypeInfo::of::<geometry_msgs::TwistStamped>(),
         TypeInfo::of::<geometry_msgs::TwistWithCovariance>(),
+        TypeInfo::of::<geometry_msgs::Transform>(),
+        TypeInfo::of::<geometry_msgs::TransformStamped>(),
+        TypeInfo::of::<tf2_msgs::TFMessage>(),
         TypeInfo::of::<nav_msgs::Odometry>(),
         TypeInfo::of::<sensor_msgs::Range>(),
+        TypeInfo::of::<sensor_msgs::CompressedImage>(),
+        TypeInfo::of::<visualization_msgs::UVCoordinate>(),
+        TypeInfo::of::<visualization_msgs::MeshFile>(),
+        TypeInfo::of::<visualization_msgs::Marker>(),
+        TypeInfo::of::<visualization_msgs::MarkerArray>(),
         TypeInfo::of::<rosgraph_msgs::Clock>(),
         TypeInfo::of::<rcl_interfaces::Log>(),
         TypeInfo::of::<msg::ColourReading>(),

@@ -1,0 +1,5 @@
+# A transform from header.frame_id (the parent) to child_frame_id.
+
+std_msgs/Header header
+string child_frame_id
+Transform transform

@@ -1,0 +1,3 @@
+# The transforms on /tf and /tf_static.
+
+geometry_msgs/TransformStamped[] transforms

@@ -1,0 +1,3 @@
+# Several markers at once.
+
+Marker[] markers

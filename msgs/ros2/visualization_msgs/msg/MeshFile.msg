@@ -1,0 +1,4 @@
+# A mesh file shipped inside the marker.
+
+string filename
+uint8[] data

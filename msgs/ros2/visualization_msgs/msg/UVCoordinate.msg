@@ -1,0 +1,4 @@
+# A texture coordinate.
+
+float32 u
+float32 v
