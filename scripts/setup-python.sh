@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Creates the Python environment of the inspection tooling in .venv/ at the
 # repository root: PyPI `cyclonedds` (whose wheel bundles the Cyclone DDS C
-# library, so no ROS 2 or system Cyclone install is needed) and `pyyaml` for
-# the `pub` command's YAML arguments.
+# library, so no ROS 2 or system Cyclone install is needed), `pyyaml` for
+# the `pub` command's YAML arguments, and `mcap` + `mcap-ros2-support`, the
+# independent reader of recordings (scripts/mcap_check.py).
 #
 # Idempotent and fast when already done: it checks the installed versions and
 # returns at once when they match the pins below.
@@ -14,8 +15,9 @@ cd "$(dirname "$0")/.."
 
 PYTHON="${PYTHON:-python3}"
 VENV=.venv
-# Pins: the interop facts in shared/SPEC.md were measured with this release.
-PINS=(cyclonedds==11.0.1 pyyaml==6.0.2)
+# Pins: the interop facts in shared/SPEC.md were measured with this release;
+# mcap and mcap-ros2-support read recordings back in tests/record.rs.
+PINS=(cyclonedds==11.0.1 pyyaml==6.0.2 mcap==1.2.2 mcap-ros2-support==0.5.5)
 
 die() {
   echo "setup-python.sh: error: $*" >&2
@@ -49,6 +51,6 @@ if ! $VENV/bin/python -m pip install --disable-pip-version-check --quiet "${PINS
 The interop tests and scripts/ros2_inspect.py need them; fix the above and rerun scripts/setup-python.sh."
 fi
 
-$VENV/bin/python -c 'import cyclonedds.idl, cyclonedds.domain, yaml' ||
+$VENV/bin/python -c 'import cyclonedds.idl, cyclonedds.domain, yaml, mcap, mcap_ros2.decoder' ||
   die "cyclonedds was installed but does not import; see the error above"
 echo "setup-python.sh: $VENV ready ($($VENV/bin/python -c 'from importlib.metadata import version; print("cyclonedds", version("cyclonedds"))'))" >&2

@@ -1,5 +1,6 @@
 //! `snn-nav`: the project's command line.
 
+mod replay;
 mod run;
 
 use std::process::ExitCode;
@@ -22,7 +23,8 @@ enum Command {
     /// nodes in one process over DDS; prints the results table and writes
     /// results and figures.
     Run(run::RunArgs),
-    /// The experiment's figures (PNG and SVG) from `experiment --json`.
+    /// The experiment's figures (PNG and SVG) from `experiment --json`, or
+    /// from a recording (`run --record RUN.mcap`).
     Figures(figures::FiguresArgs),
     /// Run one node as this process: `snn-nav node simulator|brain|reward
     /// [--dds-interfaces ...] [--ros-args ...]` (the same as the
@@ -56,6 +58,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(args) => run::run(args, &mut std::io::stdout().lock()),
+        Command::Figures(args) if replay::is_recording(&args.from) => {
+            replay::figures(args, &mut std::io::stdout().lock())
+        }
         Command::Figures(args) => figures::run(args, &mut std::io::stdout().lock()),
         Command::Node { which, args } => match which.as_str() {
             "simulator" => snn_nav_simulator_node::process::run_process(args.clone()),

@@ -47,6 +47,16 @@ pub struct RunArgs {
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Record every topic of the nodes, the robot's pose (`/tf`) and the
+    /// arena (markers) into this MCAP file (ROS 2 encoding: `ros2 bag`,
+    /// Foxglove).
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
+    /// Serve the live view while the run trains: the Foxglove WebSocket
+    /// protocol on 127.0.0.1:PORT (default 8765; loopback only). Open it
+    /// in Foxglove with `docs/foxglove-layout.json`.
+    #[arg(long, value_name = "PORT", num_args = 0..=1, default_missing_value = "8765")]
+    pub live: Option<u16>,
 }
 
 /// Runs the command.
@@ -85,7 +95,21 @@ pub fn run(args: &RunArgs, out: &mut dyn std::io::Write) -> anyhow::Result<()> {
         namespace: args.namespace.clone(),
         security,
     };
-    let result = dds::run_dds_blocking(&c, &place, args.quiet)?;
+    let live = args
+        .live
+        .map(|port| std::net::SocketAddr::from(([127, 0, 0, 1], port)));
+    if let Some(a) = live {
+        writeln!(out, "live view: ws://{a} (Foxglove WebSocket)")?;
+        out.flush()?;
+    }
+    let opts = dds::RunOptions {
+        record: args.record.clone(),
+        live,
+    };
+    let result = dds::run_dds_blocking_with(&c, &place, args.quiet, &opts)?;
+    if let Some(path) = &args.record {
+        writeln!(out, "recording: {}", path.display())?;
+    }
     let wall = t0.elapsed().as_secs_f64();
     let sim = result.train.sim_seconds + result.test.sim_seconds;
     report::episode_limits(out, &c)?;

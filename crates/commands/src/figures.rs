@@ -15,8 +15,9 @@ use snn_nav_world::WorldConfig;
 #[derive(Debug, Args)]
 pub struct FiguresArgs {
     /// The experiment's results, as `snn-nav experiment --json` prints
-    /// them (`-`: standard input).
-    #[arg(long, value_name = "RESULT.json")]
+    /// them (`-`: standard input), or a recording of `snn-nav run --record`
+    /// (a file ending in `.mcap`).
+    #[arg(long, value_name = "RESULT.json|RUN.mcap")]
     pub from: PathBuf,
     /// Directory for the figures (created if missing).
     #[arg(long, value_name = "DIR", default_value = "figures")]
@@ -55,8 +56,20 @@ pub fn run(args: &FiguresArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let result: ExperimentResult = serde_json::from_str(&text)
         .with_context(|| format!("{name}: not the JSON of `snn-nav experiment --json`"))?;
+    draw(&result, args, out)
+}
+
+/// Draws `result`'s figures into `args.out` (the world from
+/// `args.params_files` and `args.params`): prints each file written, and
+/// each figure skipped with the reason. `run` over results read elsewhere
+/// (an MCAP recording, in `snn-nav figures --from RUN.mcap`).
+pub fn draw(
+    result: &ExperimentResult,
+    args: &FiguresArgs,
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
     let world = load_world(&args.params_files, &args.params)?;
-    for o in write_figures(&result, &world, &args.out)? {
+    for o in write_figures(result, &world, &args.out)? {
         match o {
             FigureOutcome::Written { png, svg, .. } => {
                 writeln!(out, "{}", png.display())?;

@@ -10,6 +10,8 @@
 //! the trajectories, `brain/group_weights` for the weights over time. The
 //! brain's recorder gives the rasters and the first-reward weight change.
 
+use std::net::SocketAddr;
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -18,11 +20,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use ros2_client::NodeOptions;
 use snn_nav_brain::Phase;
 use snn_nav_brain_node::{BrainHandle, BrainNode};
-use snn_nav_config::{BrainTimeMode, Configs, TimeMode};
+use snn_nav_config::{BrainTimeMode, CmdVelType, Configs, TimeMode};
 use snn_nav_experiment::{EpisodeRecord, ExperimentResult, GroupMeans, PhaseResult, WeightSample};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::{EpisodeEvent, GroupWeights};
 use snn_nav_msgs::nav_msgs::Odometry;
+use snn_nav_record::{RecordOptions, RecordSummary, Recorder};
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::names::fully_qualified;
 use snn_nav_ros::reader::spawn_reader;
@@ -62,7 +65,18 @@ pub struct Running {
     tasks: Vec<tokio::task::JoinHandle<anyhow::Result<()>>>,
     trajectory_every: u32,
     period_ns: u64,
+    recorder: Option<Recorder>,
     _launcher: RosNode,
+}
+
+/// What a run does besides the experiment.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Record every topic into this MCAP file (`snn-nav run --record`).
+    pub record: Option<PathBuf>,
+    /// Serve the live view (Foxglove WebSocket) here (`snn-nav run
+    /// --live`); port 0 picks a free one ([`Running::live_addr`]).
+    pub live: Option<SocketAddr>,
 }
 
 /// Where the launcher puts its robot: a DDS domain, the interfaces DDS may
@@ -107,6 +121,17 @@ impl Placement {
 
 /// Brings up the two nodes and the launcher's listener.
 pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
+    start_with(c, place, &RunOptions::default()).await
+}
+
+/// [`start`], and the recorder on the launcher's participant when
+/// `opts.record` names a file (it has matched the nodes' publishers when
+/// this returns, so that the first samples are recorded too).
+pub async fn start_with(
+    c: &Configs,
+    place: &Placement,
+    opts: &RunOptions,
+) -> anyhow::Result<Running> {
     let (domain, scope, ns) = (place.domain, &place.scope, place.namespace.as_str());
     let mut sim_p = c.sim.clone();
     sim_p.time_mode = TimeMode::Lockstep;
@@ -146,6 +171,19 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
         qos::reliable(),
     )?;
     spawn_reader(weights, tx, |r| r.map_or_else(Msg::Bad, Msg::Weights));
+    let recorder = if opts.record.is_some() || opts.live.is_some() {
+        Some(Recorder::start(
+            &mut me,
+            RecordOptions {
+                path: opts.record.clone(),
+                live: opts.live,
+                world: Some(c.sim.world.clone()),
+                cmd_vel_stamped: c.brain.node.cmd_vel_type == CmdVelType::TwistStamped,
+            },
+        )?)
+    } else {
+        None
+    };
 
     let heard = Arc::new(Mutex::new(Heard::default()));
     let h = heard.clone();
@@ -184,6 +222,15 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
         brain.run().await.context("brain node")?;
         Ok(())
     });
+    if let Some(rec) = &recorder {
+        if let Some(a) = rec.live_addr() {
+            tracing::info!("live view: ws://{a} (Foxglove: open connection, Foxglove WebSocket)");
+        }
+        let unmatched = rec.wait_matched(&me, Duration::from_secs(10)).await;
+        if unmatched > 0 {
+            tracing::warn!("recording: {unmatched} topics found no publisher in 10 s");
+        }
+    }
     Ok(Running {
         sim: sim_handle,
         brain: brain_handle,
@@ -191,6 +238,7 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
         tasks: vec![sim_task, brain_task, listener],
         trajectory_every: c.launcher.protocol.record.trajectory_every,
         period_ns,
+        recorder,
         _launcher: me,
     })
 }
@@ -416,6 +464,24 @@ impl Running {
         }
     }
 
+    /// The live view's address, when it is served.
+    pub fn live_addr(&self) -> Option<SocketAddr> {
+        self.recorder.as_ref().and_then(Recorder::live_addr)
+    }
+
+    /// Finishes the recording, if there is one: what is still arriving,
+    /// then the file's summary and footer; the live view stops.
+    pub async fn finish_recording(&mut self) -> anyhow::Result<Option<RecordSummary>> {
+        let Some(rec) = self.recorder.take() else {
+            return Ok(None);
+        };
+        // The writer drains for a moment; the readers run on this runtime.
+        let summary = tokio::task::spawn_blocking(move || rec.finish())
+            .await
+            .context("the recording's writer")??;
+        Ok(Some(summary))
+    }
+
     /// Stops the nodes and waits for them.
     pub async fn stop(self) -> anyhow::Result<()> {
         self.brain.shutdown();
@@ -452,9 +518,19 @@ pub fn run_dds_blocking(
     place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
+    run_dds_blocking_with(c, place, quiet, &RunOptions::default())
+}
+
+/// [`run_dds_blocking`] with the extras of `opts` (a recording).
+pub fn run_dds_blocking_with(
+    c: &Configs,
+    place: &Placement,
+    quiet: bool,
+    opts: &RunOptions,
+) -> anyhow::Result<ExperimentResult> {
     let _pinned = pin_as_configured(c)?;
     let rt = lockstep_runtime().context("starting the async runtime")?;
-    rt.block_on(run_dds(c, place, quiet))
+    rt.block_on(run_dds_with(c, place, quiet, opts))
 }
 
 /// Pins the calling thread, and the threads it creates from now on, to one
@@ -474,8 +550,18 @@ pub async fn run_dds(
     place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
+    run_dds_with(c, place, quiet, &RunOptions::default()).await
+}
+
+/// [`run_dds`] with the extras of `opts` (a recording).
+pub async fn run_dds_with(
+    c: &Configs,
+    place: &Placement,
+    quiet: bool,
+    opts: &RunOptions,
+) -> anyhow::Result<ExperimentResult> {
     let p = &c.launcher.protocol;
-    let mut r = start(c, place).await?;
+    let mut r = start_with(c, place, opts).await?;
     r.phase(
         Phase::Train,
         ScenarioSource::Generated {
@@ -513,6 +599,7 @@ pub async fn run_dds(
         test.raster = take(Phase::Test);
         train.first_reward = records.first_reward.take();
     }
+    r.finish_recording().await?;
     r.stop().await?;
     Ok(ExperimentResult {
         controller: "snn".into(),

@@ -1,0 +1,314 @@
+//! `snn-nav run --record`: a short run over DDS writes an MCAP file that an
+//! independent reader (PyPI's `mcap` + `mcap-ros2-support`, via
+//! scripts/mcap_check.py) opens: every topic present with its ROS type's
+//! `ros2msg` schema and CDR messages that decode, counted as the nodes
+//! published them, log times monotonic. A file cut short still reads up to
+//! its last whole chunk, and the recording gives back the results the
+//! launcher heard, which `snn-nav figures --from RUN.mcap` draws.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::Value;
+use snn_nav_config::Configs;
+use snn_nav_launcher::dds;
+
+/// This file's DDS domain (see the list of used domains in the README).
+const DOMAIN: u16 = 180;
+
+const OVERRIDES: [&str; 5] = [
+    "launcher:protocol.train.sim_seconds:=20.0",
+    "launcher:protocol.test.episodes:=2",
+    "launcher:protocol.test.timeout:=5.0",
+    "launcher:protocol.record.raster_seconds:=0.5",
+    "launcher:seed:=3",
+];
+
+fn check(path: &Path, stream: bool) -> Value {
+    let mut cmd = Command::new(snn_nav_testkit::python());
+    cmd.arg(snn_nav_testkit::repo_root().join("scripts/mcap_check.py"));
+    if stream {
+        cmd.arg("--stream");
+    }
+    let out = cmd.arg(path).output().expect("running mcap_check.py");
+    assert!(
+        out.status.success(),
+        "mcap_check.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("mcap_check.py prints JSON")
+}
+
+fn count(v: &Value, topic: &str) -> u64 {
+    v["topics"][topic]["count"].as_u64().unwrap_or(0)
+}
+
+#[test]
+fn a_recorded_run_reads_back_with_an_independent_reader() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.mcap");
+    let overrides: Vec<String> = OVERRIDES.iter().map(|s| s.to_string()).collect();
+    let c = Configs::load(&[], &overrides).unwrap();
+    let opts = dds::RunOptions {
+        record: Some(path.clone()),
+        live: None,
+    };
+    let result =
+        dds::run_dds_blocking_with(&c, &dds::Placement::loopback(DOMAIN), true, &opts).unwrap();
+
+    let v = check(&path, false);
+    assert!(v["error"].is_null(), "{}", v["error"]);
+    let expected: BTreeMap<&str, &str> = [
+        ("/ultrasonic/left", "sensor_msgs/msg/Range"),
+        ("/ultrasonic/right", "sensor_msgs/msg/Range"),
+        ("/colour/left", "snn_nav_msgs/msg/ColourReading"),
+        ("/colour/right", "snn_nav_msgs/msg/ColourReading"),
+        ("/odom", "nav_msgs/msg/Odometry"),
+        ("/clock", "rosgraph_msgs/msg/Clock"),
+        ("/reward", "snn_nav_msgs/msg/Reward"),
+        ("/episode", "snn_nav_msgs/msg/EpisodeEvent"),
+        ("/cmd_vel", "geometry_msgs/msg/Twist"),
+        ("/brain/dopamine", "std_msgs/msg/Float32"),
+        ("/brain/spike_counts", "snn_nav_msgs/msg/SpikeCounts"),
+        ("/brain/group_weights", "snn_nav_msgs/msg/GroupWeights"),
+        ("/tf", "tf2_msgs/msg/TFMessage"),
+        ("/arena", "visualization_msgs/msg/MarkerArray"),
+        ("/path", "visualization_msgs/msg/Marker"),
+    ]
+    .into();
+    let summary = v["summary_counts"].as_object().expect("a summary section");
+    for (topic, ty) in &expected {
+        let t = &v["topics"][topic];
+        assert_eq!(t["schema"], *ty, "{topic}: {t}");
+        assert_eq!(t["schema_encoding"], "ros2msg", "{topic}");
+        assert_eq!(t["message_encoding"], "cdr", "{topic}");
+        assert_eq!(t["monotonic"], true, "{topic}: log times go back");
+        // Every message the summary counts decoded.
+        assert!(count(&v, topic) > 0, "{topic}: no messages");
+        assert_eq!(summary[*topic].as_u64(), Some(count(&v, topic)), "{topic}");
+    }
+
+    // Counted as published: the simulator publishes the sensors, odometry,
+    // clock and reward once per frame, the brain a command, its dopamine
+    // and spike counts once per frame it answers (lockstep: all of them).
+    let frames = count(&v, "/odom");
+    let per_frame = [
+        "/ultrasonic/left",
+        "/ultrasonic/right",
+        "/colour/left",
+        "/colour/right",
+        "/clock",
+        "/reward",
+        "/cmd_vel",
+        "/brain/dopamine",
+        "/brain/spike_counts",
+        "/tf",
+    ];
+    let counts: Vec<(&str, u64)> = per_frame.iter().map(|t| (*t, count(&v, t))).collect();
+    assert!(
+        counts.iter().all(|(_, n)| *n == frames),
+        "{frames} odometry messages, but {counts:?}"
+    );
+    // 20 s of training and two testing episodes of at most 5 s, 10 ms each.
+    assert!((2_000..=3_100).contains(&frames), "{frames} frames");
+    // The episode events are the ones the launcher heard, in order.
+    let heard = result.train.episodes.len() + result.test.episodes.len();
+    let events = &v["topics"]["/episode"]["values"];
+    let ends = events
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e[0] != 0)
+        .count();
+    assert_eq!(ends, heard, "{events}");
+    let weights = result.train.weights.len() + result.test.weights.len();
+    assert!(count(&v, "/brain/group_weights") >= weights as u64);
+    assert!(
+        v["topics"]["/brain/group_weights"]["values"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|n| n == 8)
+    );
+    // The view: the pose as odom -> base_link, the arena's obstacles.
+    assert_eq!(v["topics"]["/tf"]["values"][0][0], "odom");
+    assert_eq!(v["topics"]["/tf"]["values"][0][1], "base_link");
+    let arena = &v["topics"]["/arena"]["values"][0];
+    for ns in ["obstacles", "target", "walls"] {
+        assert!(arena.as_array().unwrap().iter().any(|n| n == ns), "{arena}");
+    }
+
+    // The recording gives back what the launcher heard.
+    let period_ns = (c.sim.control_period * 1e9).round() as u64;
+    let every = c.launcher.protocol.record.trajectory_every;
+    let back = snn_nav_record::replay(&path, every, period_ns).unwrap();
+    assert!(back.truncated.is_none(), "{:?}", back.truncated);
+    for (phase, a, b) in [
+        ("train", &result.train, &back.result.train),
+        ("test", &result.test, &back.result.test),
+    ] {
+        assert_eq!(a.episodes, b.episodes, "{phase}: episodes");
+        assert_eq!(a.weights, b.weights, "{phase}: weights");
+    }
+
+    // Cut short (as by a kill, mid-chunk): both readers read what is whole.
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = dir.path().join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 3 / 5]).unwrap();
+    let w = check(&cut, true);
+    assert!(!w["error"].is_null(), "a cut file ends in an error");
+    let got = count(&w, "/odom");
+    assert!(got > frames / 4 && got < frames, "{got} of {frames}");
+    let part = snn_nav_record::replay(&cut, every, period_ns).unwrap();
+    assert!(part.truncated.is_some());
+    assert!(part.counts["/odom"] as u64 >= got);
+
+    // `snn-nav figures --from RUN.mcap` draws them.
+    let figs = dir.path().join("figs");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_snn-nav"));
+    cmd.args(["figures", "--from"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&figs);
+    for o in OVERRIDES {
+        cmd.args(["-p", o]);
+    }
+    let out = cmd.output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // (Rasters and the first-reward change are not on the topics; the
+    // success-rate figure needs a completed training episode.)
+    for f in [
+        "weights.png",
+        "trajectories_train.png",
+        "trajectories_test.png",
+    ] {
+        assert!(figs.join(f).exists(), "{f} not drawn: {text}");
+    }
+}
+
+/// The live view: a WebSocket client speaking the Foxglove protocol
+/// connects while the run starts, subscribes to two channels and receives
+/// their messages (decodable CDR) while the robot trains.
+#[test]
+fn the_live_view_streams_subscribed_channels_while_the_run_trains() {
+    use futures::{SinkExt, StreamExt};
+    use tokio_tungstenite::tungstenite::{Message, client::IntoClientRequest};
+
+    // A free loopback port (bound and released; the server binds it again).
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr: std::net::SocketAddr = ([127, 0, 0, 1], port).into();
+    let overrides = [
+        "launcher:protocol.train.sim_seconds:=60.0".to_string(),
+        "launcher:protocol.test.episodes:=1".into(),
+        "launcher:protocol.test.timeout:=5.0".into(),
+        "launcher:seed:=4".into(),
+    ];
+    let c = Configs::load(&[], &overrides).unwrap();
+    let run = std::thread::spawn(move || {
+        let opts = dds::RunOptions {
+            record: None,
+            live: Some(addr),
+        };
+        dds::run_dds_blocking_with(&c, &dds::Placement::loopback(DOMAIN + 1), true, &opts)
+    });
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    let (odom, weights) = rt.block_on(async move {
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+        let mut ws = loop {
+            let mut req = format!("ws://{addr}").into_client_request().unwrap();
+            req.headers_mut().insert(
+                "sec-websocket-protocol",
+                "foxglove.websocket.v1".parse().unwrap(),
+            );
+            match tokio_tungstenite::connect_async(req).await {
+                Ok((ws, resp)) => {
+                    assert_eq!(
+                        resp.headers()["sec-websocket-protocol"],
+                        "foxglove.websocket.v1"
+                    );
+                    break ws;
+                }
+                Err(_) if std::time::Instant::now() < deadline => {
+                    tokio::time::sleep(std::time::Duration::from_millis(5)).await;
+                }
+                Err(e) => panic!("no live view at {addr}: {e}"),
+            }
+        };
+        let mut channels: BTreeMap<String, (u64, String)> = BTreeMap::new();
+        while channels.is_empty() {
+            let Some(Ok(Message::Text(t))) = ws.next().await else {
+                panic!("the server closed before advertising");
+            };
+            let v: Value = serde_json::from_str(&t).unwrap();
+            if v["op"] == "advertise" {
+                for ch in v["channels"].as_array().unwrap() {
+                    assert_eq!(ch["encoding"], "cdr");
+                    assert_eq!(ch["schemaEncoding"], "ros2msg");
+                    channels.insert(
+                        ch["topic"].as_str().unwrap().into(),
+                        (
+                            ch["id"].as_u64().unwrap(),
+                            ch["schemaName"].as_str().unwrap().into(),
+                        ),
+                    );
+                }
+            }
+        }
+        assert_eq!(channels["/odom"].1, "nav_msgs/msg/Odometry");
+        assert_eq!(
+            channels["/brain/group_weights"].1,
+            "snn_nav_msgs/msg/GroupWeights"
+        );
+        let sub = serde_json::json!({"op": "subscribe", "subscriptions": [
+            {"id": 7, "channelId": channels["/odom"].0},
+            {"id": 9, "channelId": channels["/brain/group_weights"].0},
+        ]});
+        ws.send(Message::text(sub.to_string())).await.unwrap();
+        let (mut odom, mut weights) = (Vec::new(), 0);
+        while let Some(Ok(m)) = ws.next().await {
+            let Message::Binary(b) = m else { continue };
+            assert_eq!(b[0], 0x01, "messageData opcode");
+            let id = u32::from_le_bytes(b[1..5].try_into().unwrap());
+            let t = u64::from_le_bytes(b[5..13].try_into().unwrap());
+            match id {
+                7 => {
+                    let o: snn_nav_msgs::nav_msgs::Odometry =
+                        snn_nav_msgs::from_cdr(&b[13..]).unwrap();
+                    assert_eq!(snn_nav_wire::time::stamp_ns(&o.header), t);
+                    odom.push(t);
+                }
+                9 => {
+                    let w: snn_nav_msgs::msg::GroupWeights =
+                        snn_nav_msgs::from_cdr(&b[13..]).unwrap();
+                    assert_eq!(w.mean_weight.len(), 8);
+                    weights += 1;
+                }
+                _ => panic!("subscription id {id} was never asked for"),
+            }
+            if odom.len() >= 5 && weights >= 2 {
+                break;
+            }
+        }
+        (odom, weights)
+    });
+    assert!(
+        odom.len() >= 5 && weights >= 2,
+        "{} odometry, {weights} weights",
+        odom.len()
+    );
+    assert!(odom.windows(2).all(|w| w[0] < w[1]), "{odom:?}");
+    run.join().unwrap().unwrap();
+}
