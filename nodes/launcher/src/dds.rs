@@ -226,9 +226,11 @@ pub async fn start_with(
         if let Some(a) = rec.live_addr() {
             tracing::info!("live view: ws://{a} (Foxglove: open connection, Foxglove WebSocket)");
         }
-        let unmatched = rec.wait_matched(&me, Duration::from_secs(10)).await;
-        if unmatched > 0 {
-            tracing::warn!("recording: {unmatched} topics found no publisher in 10 s");
+        let missing = rec
+            .wait_matched(&own_ctx.domain_participant(), Duration::from_secs(10))
+            .await;
+        if !missing.is_empty() {
+            tracing::warn!("recording: no publisher in 10 s on {}", missing.join(", "));
         }
     }
     Ok(Running {

@@ -5,6 +5,7 @@
 //! to the live view's clients, or both. A thread of its own writes them,
 //! so that disk writes never stall the lockstep.
 
+use std::collections::BTreeSet;
 use std::net::{SocketAddr, TcpListener};
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -45,6 +46,11 @@ pub struct RecordOptions {
     /// Whether `cmd_vel` carries `TwistStamped` (else `Twist`).
     pub cmd_vel_stamped: bool,
 }
+
+/// How long the writer sleeps between batches.
+const BATCH: Duration = Duration::from_millis(10);
+/// Quiet batches after `finish` before the file is closed.
+const QUIET_BATCHES: u32 = 20;
 
 /// What the writer thread is handed.
 enum Item {
@@ -126,7 +132,7 @@ impl Out {
 /// A recording in progress.
 pub struct Recorder {
     tx: mpsc::Sender<Item>,
-    matched: Vec<PublisherCount>,
+    waited: Vec<String>,
     writer: Option<JoinHandle<Result<u64, RecordError>>>,
     path: Option<PathBuf>,
     live: Option<SocketAddr>,
@@ -136,21 +142,18 @@ pub struct Recorder {
 /// package, type)`, then the view's.
 type Channels = Vec<(String, &'static str, &'static str)>;
 
-/// How many publishers a subscription has matched (ros2-client needs the
-/// node to tell).
-type PublisherCount = Box<dyn Fn(&ros2_client::Node) -> usize + Send + Sync>;
-
 struct Subscribe<'a> {
     node: &'a mut RosNode,
     tx: mpsc::Sender<Item>,
     channels: Channels,
-    matched: Vec<PublisherCount>,
+    // DDS topic names whose writers `wait_matched` waits for.
+    waited: Vec<String>,
 }
 
 impl Subscribe<'_> {
     /// Subscribes to `topic` as `T`; every sample goes to the writer as
     /// CDR, and `side` may add an item of its own (odom, episode).
-    /// [`Recorder::wait_matched`] waits for its publisher when `wait`.
+    /// [`Recorder::wait_matched`] waits for its writer when `wait`.
     fn topic<T>(
         &mut self,
         wait: bool,
@@ -172,11 +175,8 @@ impl Subscribe<'_> {
             .map_err(|e| RecordError::Subscribe(e.to_string()))?;
         let channel = self.channels.len();
         self.channels.push((resolved.clone(), T::PACKAGE, T::NAME));
-        let sub = std::sync::Arc::new(sub);
         if wait {
-            let s = sub.clone();
-            self.matched
-                .push(Box::new(move |n| s.get_publisher_count(n)));
+            self.waited.push(format!("rt{resolved}"));
         }
         let tx = self.tx.clone();
         tokio::spawn(async move {
@@ -228,7 +228,7 @@ impl Recorder {
             node,
             tx: tx.clone(),
             channels: Vec::new(),
-            matched: Vec::new(),
+            waited: Vec::new(),
         };
         let sensor = qos::sensor_data_with(false, 1024);
         let reliable = qos::sensor_data_with(true, 4096);
@@ -328,7 +328,7 @@ impl Recorder {
             resolve(&s, "success_rate")?,
         ];
         let channels = s.channels;
-        let matched = s.matched;
+        let waited = s.waited;
         let path = opts.path.clone();
         let world = opts.world;
         let out = Out {
@@ -342,26 +342,42 @@ impl Recorder {
             .map_err(|e| RecordError::Live(format!("starting the recorder's thread: {e}")))?;
         Ok(Self {
             tx,
-            matched,
+            waited,
             writer: Some(writer),
             path,
             live,
         })
     }
 
-    /// Waits until every topic the nodes publish (all but `brain/phase`
-    /// and `wheel_commands`, which only a user publishes) has matched a
-    /// publisher, or `timeout`
-    /// passes: samples sent before the match are lost (SPEC: ~0.2 s).
-    /// Returns how many topics are still unmatched.
-    pub async fn wait_matched(&self, node: &RosNode, timeout: Duration) -> usize {
+    /// Waits until `dp` (the participant of the node given to
+    /// [`Recorder::start`]) has discovered a writer on every topic the
+    /// nodes publish (all but `brain/phase` and `wheel_commands`, which
+    /// only a user publishes), or `timeout` passes: samples sent before
+    /// that are lost (SPEC: ~0.2 s). (ros2-client's own publisher count
+    /// needs the node's spinner, which the launcher does not run.) Returns
+    /// the topics still without a writer.
+    pub async fn wait_matched(
+        &self,
+        dp: &rustdds::DomainParticipant,
+        timeout: Duration,
+    ) -> Vec<String> {
         let deadline = tokio::time::Instant::now() + timeout;
         loop {
-            let unmatched = self.matched.iter().filter(|c| c(node.inner()) == 0).count();
-            if unmatched == 0 || tokio::time::Instant::now() >= deadline {
-                return unmatched;
+            let known: BTreeSet<String> = dp
+                .discovered_writers()
+                .iter()
+                .map(|w| w.publication_topic_data.topic_name.clone())
+                .collect();
+            let missing: Vec<String> = self
+                .waited
+                .iter()
+                .filter(|t| !known.contains(*t))
+                .cloned()
+                .collect();
+            if missing.is_empty() || tokio::time::Instant::now() >= deadline {
+                return missing;
             }
-            tokio::time::sleep(Duration::from_millis(20)).await;
+            tokio::time::sleep(Duration::from_millis(10)).await;
         }
     }
 
@@ -405,34 +421,49 @@ fn write_loop(
     }
     let mut now = 0u64;
     let mut finishing = false;
+    let mut quiet = 0u32;
+    // Batches rather than a blocking receive per message: fewer wake-ups
+    // on the lockstep's CPU (`launcher.dds.single_core`).
     loop {
-        let item = if finishing {
-            match rx.recv_timeout(Duration::from_millis(200)) {
+        let mut got = false;
+        loop {
+            let item = match rx.try_recv() {
                 Ok(i) => i,
-                Err(_) => break,
-            }
-        } else {
-            match rx.recv() {
-                Ok(i) => i,
-                Err(_) => break,
-            }
-        };
-        match item {
-            Item::Message {
-                channel,
-                stamp,
-                cdr,
-            } => {
-                if let Some(s) = stamp {
-                    now = now.max(s);
+                Err(mpsc::TryRecvError::Empty) => break,
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    finishing = true;
+                    quiet = u32::MAX;
+                    break;
                 }
-                file.write(channel as u32, stamp.unwrap_or(now), &cdr)?;
+            };
+            got = true;
+            match item {
+                Item::Message {
+                    channel,
+                    stamp,
+                    cdr,
+                } => {
+                    if let Some(s) = stamp {
+                        now = now.max(s);
+                    }
+                    file.write(channel as u32, stamp.unwrap_or(now), &cdr)?;
+                }
+                Item::Odom(o) => scene.odom(&mut file, &o)?,
+                Item::Episode(e) => scene.episode(&mut file, &e)?,
+                Item::Bad(topic, e) => {
+                    tracing::warn!("recording {topic}: undecodable message: {e}")
+                }
+                Item::Finish => finishing = true,
             }
-            Item::Odom(o) => scene.odom(&mut file, &o)?,
-            Item::Episode(e) => scene.episode(&mut file, &e)?,
-            Item::Bad(topic, e) => tracing::warn!("recording {topic}: undecodable message: {e}"),
-            Item::Finish => finishing = true,
         }
+        if finishing {
+            // Done once nothing more arrived for QUIET_BATCHES batches.
+            quiet = if got { 0 } else { quiet.saturating_add(1) };
+            if quiet >= QUIET_BATCHES {
+                break;
+            }
+        }
+        std::thread::sleep(BATCH);
     }
     drop(file.live.take());
     file.file.map_or(Ok(0), |(f, _)| f.finish())
