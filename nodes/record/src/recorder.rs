@@ -51,6 +51,8 @@ pub struct RecordOptions {
 const BATCH: Duration = Duration::from_millis(10);
 /// Quiet batches after `finish` before the file is closed.
 const QUIET_BATCHES: u32 = 20;
+/// Batches after `finish` at most (1 s).
+const MAX_DRAIN: u32 = 100;
 
 /// What the writer thread is handed.
 enum Item {
@@ -422,6 +424,7 @@ fn write_loop(
     let mut now = 0u64;
     let mut finishing = false;
     let mut quiet = 0u32;
+    let mut drained = 0u32;
     // Batches rather than a blocking receive per message: fewer wake-ups
     // on the lockstep's CPU (`launcher.dds.single_core`).
     loop {
@@ -457,9 +460,11 @@ fn write_loop(
             }
         }
         if finishing {
-            // Done once nothing more arrived for QUIET_BATCHES batches.
+            // Done once nothing more arrived for QUIET_BATCHES batches, or
+            // after MAX_DRAIN batches (nodes still running keep sending).
             quiet = if got { 0 } else { quiet.saturating_add(1) };
-            if quiet >= QUIET_BATCHES {
+            drained += 1;
+            if quiet >= QUIET_BATCHES || drained >= MAX_DRAIN {
                 break;
             }
         }
