@@ -1,5 +1,6 @@
 //! `snn-nav`: the project's command line.
 
+mod record;
 mod replay;
 mod run;
 
@@ -23,6 +24,10 @@ enum Command {
     /// nodes in one process over DDS; prints the results table and writes
     /// results and figures.
     Run(run::RunArgs),
+    /// Record nodes run by hand (`node simulator`, `node brain`, or a real
+    /// robot's) into MCAP, and/or serve them live to Foxglove, until
+    /// Ctrl-C.
+    Record(record::RecordArgs),
     /// The experiment's figures (PNG and SVG) from `experiment --json`, or
     /// from a recording (`run --record RUN.mcap`).
     Figures(figures::FiguresArgs),
@@ -58,6 +63,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(args) => run::run(args, &mut std::io::stdout().lock()),
+        Command::Record(args) => record::run(args, &mut std::io::stdout().lock()),
         Command::Figures(args) if replay::is_recording(&args.from) => {
             replay::figures(args, &mut std::io::stdout().lock())
         }
