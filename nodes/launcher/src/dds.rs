@@ -564,7 +564,9 @@ pub async fn run_dds(
     place: &Placement,
     quiet: bool,
 ) -> anyhow::Result<ExperimentResult> {
-    Ok(run_dds_with(c, place, quiet, &RunOptions::default()).await?.0)
+    Ok(run_dds_with(c, place, quiet, &RunOptions::default())
+        .await?
+        .0)
 }
 
 /// [`run_dds`], also returning the brain node's network at the end.
