@@ -233,6 +233,20 @@ pub async fn start_with(
         if !missing.is_empty() {
             tracing::warn!("recording: no publisher in 10 s on {}", missing.join(", "));
         }
+        let nodes = [sim_ctx.domain_participant(), brain_ctx.domain_participant()];
+        let unseen = rec
+            .wait_seen(
+                &own_ctx.domain_participant(),
+                &nodes,
+                Duration::from_secs(10),
+            )
+            .await;
+        if !unseen.is_empty() {
+            tracing::warn!(
+                "recording: the nodes have not discovered the recorder on {} in 10 s",
+                unseen.join(", ")
+            );
+        }
     }
     Ok(Running {
         sim: sim_handle,

@@ -383,6 +383,44 @@ impl Recorder {
         }
     }
 
+    /// Waits until every participant in `publishers` (the nodes') has
+    /// discovered the readers of `own` (the recorder's participant) on
+    /// every topic [`Recorder::wait_matched`] waits for, or `timeout`
+    /// passes. Discovery is not symmetric: the recorder knowing a writer
+    /// does not mean the writer knows the recorder's reader, and a
+    /// best-effort writer sends nothing to a reader it does not know yet
+    /// (the first frame was lost that way under load). Returns the topics
+    /// still unseen.
+    pub async fn wait_seen(
+        &self,
+        own: &rustdds::DomainParticipant,
+        publishers: &[rustdds::DomainParticipant],
+        timeout: Duration,
+    ) -> Vec<String> {
+        use rustdds::RTPSEntity;
+        let me = own.guid().prefix;
+        let deadline = tokio::time::Instant::now() + timeout;
+        loop {
+            let missing: Vec<String> = self
+                .waited
+                .iter()
+                .filter(|t| {
+                    !publishers.iter().all(|dp| {
+                        dp.discovered_readers().iter().any(|r| {
+                            r.reader_proxy.remote_reader_guid.prefix == me
+                                && r.subscription_topic_data.topic_name() == *t
+                        })
+                    })
+                })
+                .cloned()
+                .collect();
+            if missing.is_empty() || tokio::time::Instant::now() >= deadline {
+                return missing;
+            }
+            tokio::time::sleep(Duration::from_millis(10)).await;
+        }
+    }
+
     /// The live view's address (its port chosen when 0 was asked for).
     pub fn live_addr(&self) -> Option<SocketAddr> {
         self.live
