@@ -10,14 +10,13 @@ use std::time::Duration;
 
 use common::{context, corridor_scenario, write_scenarios};
 use futures::StreamExt;
-use serde_json::Value;
 use snn_nav_config::SimulatorParams;
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_ros::qos;
 use snn_nav_session::{ScenarioSource, Session};
 use snn_nav_simulator_node::{Control, SimulatorNode};
-use snn_nav_testkit::{Running, inspect};
+use snn_nav_testkit::{Running, first_json as json, inspect, json_f64 as f};
 use snn_nav_world::ScenarioSet;
 
 const DOMAIN: u16 = 21;
@@ -32,28 +31,6 @@ fn echo_once(topic: &str) -> Running {
         ),
         LIMIT,
     )
-}
-
-fn json(r: &mut Running) -> Value {
-    let out = r.stdout();
-    let line = out
-        .lines()
-        .find(|l| l.starts_with('{'))
-        .unwrap_or_else(|| panic!("{}: no JSON line in {out:?}", r.what()));
-    serde_json::from_str(line).unwrap()
-}
-
-fn f(v: &Value, path: &str) -> f64 {
-    let mut x = v;
-    for p in path.split('.') {
-        x = &x[p];
-    }
-    match x {
-        Value::Number(n) => n.as_f64().unwrap(),
-        Value::String(s) if s == "inf" => f64::INFINITY,
-        Value::String(s) if s == "-inf" => f64::NEG_INFINITY,
-        other => panic!("{path}: not a number: {other}"),
-    }
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

@@ -53,18 +53,8 @@ pub fn json_lines(what: &str, out: &str) -> Vec<Value> {
     v
 }
 
-/// The number at a dotted path; the peer writes non-finite floats as the
-/// strings "inf", "-inf", "nan".
-pub fn f(v: &Value, path: &str) -> f64 {
-    let mut x = v;
-    for p in path.split('.') {
-        x = &x[p];
-    }
-    match x {
-        Value::Number(n) => n.as_f64().unwrap(),
-        Value::String(s) if s == "inf" => f64::INFINITY,
-        Value::String(s) if s == "-inf" => f64::NEG_INFINITY,
-        Value::String(s) if s == "nan" => f64::NAN,
-        other => panic!("{path}: not a number: {other} in {v}"),
-    }
-}
+/// The number at a dotted path (the peer writes non-finite floats as the
+/// strings "inf", "-inf", "nan").
+// Not every test binary that includes `common` uses it (as `dead_code`).
+#[allow(unused_imports)]
+pub use snn_nav_testkit::json_f64 as f;

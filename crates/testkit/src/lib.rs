@@ -264,6 +264,34 @@ pub fn own_udp_sockets() -> Vec<SocketAddr> {
     found
 }
 
+/// The first JSON object line of `r`'s stdout (the tools print one object
+/// per line: `ros2_inspect.py echo --json`, the Fast DDS peer), once it
+/// has exited successfully.
+pub fn first_json(r: &mut Running) -> serde_json::Value {
+    let out = r.stdout();
+    let line = out
+        .lines()
+        .find(|l| l.starts_with('{'))
+        .unwrap_or_else(|| panic!("{}: no JSON line in {out:?}", r.what()));
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("{}: bad JSON {line:?}: {e}", r.what()))
+}
+
+/// The number at dotted `path` in `v` (`""`: `v` itself). The tools write
+/// non-finite floats as the strings "inf", "-inf" and "nan".
+pub fn json_f64(v: &serde_json::Value, path: &str) -> f64 {
+    let mut x = v;
+    for p in path.split('.').filter(|p| !p.is_empty()) {
+        x = &x[p];
+    }
+    match x {
+        serde_json::Value::Number(n) => n.as_f64().expect("a JSON number is an f64"),
+        serde_json::Value::String(s) if s == "inf" => f64::INFINITY,
+        serde_json::Value::String(s) if s == "-inf" => f64::NEG_INFINITY,
+        serde_json::Value::String(s) if s == "nan" => f64::NAN,
+        other => panic!("{path}: not a number: {other} in {v}"),
+    }
+}
+
 /// The remote user endpoints `dp` has discovered, readers and writers, as
 /// (GUID, topic name): what a participant knows of the others' topics.
 pub fn discovered_endpoints(dp: &rustdds::DomainParticipant) -> Vec<(rustdds::GUID, String)> {

@@ -6,11 +6,10 @@
 
 use std::time::Duration;
 
-use serde_json::Value;
 use snn_nav_config::ScanParams;
 use snn_nav_ros::{DdsScope, dds};
 use snn_nav_scan_node::ScanNode;
-use snn_nav_testkit::{Running, inspect};
+use snn_nav_testkit::{Running, first_json as json, inspect, json_f64};
 
 const DOMAIN: u16 = 191;
 const LIMIT: Duration = Duration::from_secs(40);
@@ -24,24 +23,6 @@ fn echo_once(topic: &str) -> Running {
         ),
         LIMIT,
     )
-}
-
-fn json(r: &mut Running) -> Value {
-    let out = r.stdout();
-    let line = out
-        .lines()
-        .find(|l| l.starts_with('{'))
-        .unwrap_or_else(|| panic!("{}: no JSON line in {out:?}", r.what()));
-    serde_json::from_str(line).unwrap()
-}
-
-fn number(v: &Value) -> f64 {
-    match v {
-        Value::Number(n) => n.as_f64().unwrap(),
-        Value::String(s) if s == "inf" => f64::INFINITY,
-        Value::String(s) if s == "-inf" => f64::NEG_INFINITY,
-        other => panic!("not a number: {other}"),
-    }
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
@@ -101,13 +82,13 @@ async fn a_cyclone_laser_scan_becomes_the_ultrasonic_pair() {
     let _ = stop_tx.send(());
     let summary = task.await.unwrap().unwrap();
 
-    assert!((number(&l["range"]) - 0.7).abs() < 1e-6, "{l}");
+    assert!((json_f64(&l, "range") - 0.7).abs() < 1e-6, "{l}");
     assert_eq!(l["header"]["frame_id"], "ultrasonic_left");
-    assert!((number(&l["field_of_view"]) - 0.3).abs() < 1e-6, "{l}");
-    assert!((number(&l["min_range"]) - 0.12).abs() < 1e-6, "{l}");
-    assert!((number(&l["max_range"]) - 3.5).abs() < 1e-6, "{l}");
-    assert_eq!(number(&l["radiation_type"]), 0.0, "ULTRASOUND");
-    assert_eq!(number(&r["range"]), f64::INFINITY, "{r}");
+    assert!((json_f64(&l, "field_of_view") - 0.3).abs() < 1e-6, "{l}");
+    assert!((json_f64(&l, "min_range") - 0.12).abs() < 1e-6, "{l}");
+    assert!((json_f64(&l, "max_range") - 3.5).abs() < 1e-6, "{l}");
+    assert_eq!(json_f64(&l, "radiation_type"), 0.0, "ULTRASOUND");
+    assert_eq!(json_f64(&r, "range"), f64::INFINITY, "{r}");
     assert_eq!(r["header"]["frame_id"], "ultrasonic_right");
     assert!(summary.scans > 0 && summary.dropped == 0, "{summary:?}");
 }
