@@ -9,7 +9,6 @@ use std::time::{Duration, Instant};
 
 use common::{client_node, context};
 use futures::StreamExt;
-use ros2_client::Publisher;
 use snn_nav_brain_node::BrainNode;
 use snn_nav_config::BrainParams;
 use snn_nav_msgs::RosMessage;
@@ -37,9 +36,9 @@ fn header(ns: u64, frame: &str) -> Header {
 
 /// A test client standing in for the simulator: publishes frames.
 struct FakeRobot {
-    us: [Publisher<Range>; 2],
-    colour: [Publisher<ColourReading>; 2],
-    reward: Publisher<Reward>,
+    us: [snn_nav_ros::Pub<Range>; 2],
+    colour: [snn_nav_ros::Pub<ColourReading>; 2],
+    reward: snn_nav_ros::Pub<Reward>,
     _node: snn_nav_ros::RosNode,
 }
 

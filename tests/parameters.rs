@@ -20,9 +20,7 @@ use ros2_client::rcl_interfaces::{
     ListParametersResponse, SetParametersAtomicallyResponse, SetParametersRequest,
     SetParametersResponse,
 };
-use ros2_client::{
-    Client, Message, MessageTypeName, Name, Publisher, ServiceMapping, ServiceTypeName,
-};
+use ros2_client::{Client, Message, MessageTypeName, Name, ServiceMapping, ServiceTypeName};
 use snn_nav_brain_node::BrainNode;
 use snn_nav_config::decl::ParamValue;
 use snn_nav_config::{BrainParams, RewardParams};
@@ -376,13 +374,13 @@ type SimTime = Arc<Mutex<(u64, Vec<u64>)>>;
 fn robot_and_clock(ctx: &ros2_client::Context, clock_ns: SimTime) {
     let mut n = client_node(ctx, "/", "fake_robot");
     let s = qos::sensor_data();
-    let us: [Publisher<Range>; 2] = ["ultrasonic/left", "ultrasonic/right"]
+    let us: [snn_nav_ros::Pub<Range>; 2] = ["ultrasonic/left", "ultrasonic/right"]
         .map(|t| n.publisher(t, Range::type_name(), s.clone()).unwrap());
-    let colour: [Publisher<ColourReading>; 2] = ["colour/left", "colour/right"].map(|t| {
+    let colour: [snn_nav_ros::Pub<ColourReading>; 2] = ["colour/left", "colour/right"].map(|t| {
         n.publisher(t, ColourReading::type_name(), s.clone())
             .unwrap()
     });
-    let clock: Publisher<Clock> = n
+    let clock: snn_nav_ros::Pub<Clock> = n
         .publisher("/clock", Clock::type_name(), qos::clock())
         .unwrap();
     tokio::spawn(async move {

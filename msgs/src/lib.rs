@@ -212,7 +212,9 @@ pub enum CdrError {
 /// the encapsulation header `00 01 00 00` (CDR little endian, XCDR1)
 /// followed by the CDR body.
 pub fn to_cdr<T: Serialize>(value: &T) -> Result<Vec<u8>, CdrError> {
-    let mut bytes = RepresentationIdentifier::CDR_LE.to_bytes().to_vec();
+    // Room for most messages at once (an odometry message is ~700 bytes).
+    let mut bytes = Vec::with_capacity(1024);
+    bytes.extend_from_slice(&RepresentationIdentifier::CDR_LE.to_bytes());
     bytes.extend_from_slice(&[0, 0]);
     rustdds::serialization::to_writer_with_rep_id(
         &mut bytes,

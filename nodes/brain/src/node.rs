@@ -28,7 +28,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use ros2_client::{Context, NodeOptions, Publisher};
+use ros2_client::{Context, NodeOptions};
 use snn_nav_brain::record::{Recorder, Records};
 use snn_nav_brain::{Action, Brain, Phase, SensorHold, SensorInput};
 use snn_nav_config::decl::ParamValue;
@@ -43,7 +43,7 @@ use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::params::ParamHandle;
 use snn_nav_ros::reader::spawn_reader;
-use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{Pub, PublishExt, RosNode, Tap, WarnThrottle, qos, warn_throttled};
 use snn_nav_spiking::Network;
 use snn_nav_wire::commands::{twist, twist_stamped};
 use snn_nav_wire::inputs::{Dropped, Reading, subscribe_sensors};
@@ -201,11 +201,11 @@ pub(crate) enum In {
 /// The command publisher, of the type the robot's driver takes.
 enum CmdPublisher {
     /// `geometry_msgs/msg/Twist`.
-    Twist(Publisher<Twist>),
+    Twist(Pub<Twist>),
     /// `geometry_msgs/msg/TwistStamped`, in `frame`.
     Stamped {
         /// The publisher.
-        publisher: Publisher<TwistStamped>,
+        publisher: Pub<TwistStamped>,
         /// Frame id of the commands.
         frame: String,
     },
@@ -224,9 +224,9 @@ impl CmdPublisher {
 
 struct Pubs {
     cmd: CmdPublisher,
-    dopamine: Publisher<Float32>,
-    spikes: Publisher<SpikeCounts>,
-    weights: Publisher<GroupWeights>,
+    dopamine: Pub<Float32>,
+    spikes: Pub<SpikeCounts>,
+    weights: Pub<GroupWeights>,
 }
 
 /// The brain node, ready to [`run`](BrainNode::run).
@@ -265,11 +265,25 @@ impl BrainNode {
         remaps: Vec<RemapRule>,
         params: BrainParams,
     ) -> Result<(Self, BrainHandle), BrainNodeError> {
+        Self::new_tapped(ctx, namespace, name, remaps, params, None)
+    }
+
+    /// [`Self::new`], its publishers copying what they publish to `tap`
+    /// (a recording in the same process).
+    pub fn new_tapped(
+        ctx: &Context,
+        namespace: &str,
+        name: &str,
+        remaps: Vec<RemapRule>,
+        params: BrainParams,
+        tap: Option<Tap>,
+    ) -> Result<(Self, BrainHandle), BrainNodeError> {
         let store = checkpoint_store(&params);
         let mut brain = initial_brain(&params, store.as_ref())?;
         brain.set_phase(params.node.phase)?;
 
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
+        node.set_tap(tap);
         let (tx, incoming) = mpsc::channel(4096);
         // Rewards have a queue of their own, so that a flood of them cannot
         // crowd out the sensors.

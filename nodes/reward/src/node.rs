@@ -4,7 +4,7 @@
 
 use std::time::{Duration, Instant};
 
-use ros2_client::{Context, NodeOptions, Publisher};
+use ros2_client::{Context, NodeOptions};
 use snn_nav_config::{LiveParams, Params, RewardParams, RewardTimeMode};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::msg::Reward;
@@ -12,7 +12,7 @@ use snn_nav_reward::{RewardConfigError, SensorJudge};
 use snn_nav_ros::clock::SimClock;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
-use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{Pub, PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_wire::FrameAssembler;
 use snn_nav_wire::assemble::all_parts;
 use snn_nav_wire::inputs::{
@@ -43,7 +43,7 @@ pub enum RewardNodeError {
 pub struct RewardNode {
     params: RewardParams,
     judge: SensorJudge,
-    publisher: Publisher<Reward>,
+    publisher: Pub<Reward>,
     incoming: mpsc::Receiver<Result<SensorPart, Dropped>>,
     throttle: WarnThrottle,
     clock: Option<SimClock>,

@@ -16,6 +16,8 @@
 //!   from a node's declaration list; [`clock`]: `/clock` for `use_sim_time`.
 //! - [`logging`]: the console as rcl's (`[INFO] [sec.nsec] [node]: ...`),
 //!   `--log-level`, and [`rosout`]: the node's records on `/rosout`.
+//! - [`tap`]: a copy of what a node publishes, for a recording in the same
+//!   process.
 
 pub mod args;
 pub mod clock;
@@ -31,10 +33,12 @@ pub mod reader;
 pub mod rosout;
 pub mod security;
 pub mod signals;
+pub mod tap;
 pub mod throttle;
 
 pub use args::RosArgs;
 pub use dds::{DdsScope, domain_id_from_env};
 pub use node::RosNode;
-pub use publish::{PublishError, PublishExt};
+pub use publish::{Pub, PublishError, PublishExt};
+pub use tap::{Tap, TapSink};
 pub use throttle::WarnThrottle;

@@ -2,8 +2,7 @@
 //! name, resolved against the node's namespace and remapped.
 
 use ros2_client::{
-    Context, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, QosProfile,
-    Subscription,
+    Context, MessageTypeName, Name, Node, NodeName, NodeOptions, QosProfile, Subscription,
 };
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -11,6 +10,8 @@ use serde::de::DeserializeOwned;
 use crate::names::{
     NameError, RemapRule, fully_qualified, resolve_remapped, validate_namespace, validate_node_name,
 };
+use crate::publish::Pub;
+use crate::tap::Tap;
 
 /// Why a node, publisher or subscription could not be created.
 #[derive(Debug, thiserror::Error)]
@@ -42,6 +43,7 @@ pub struct RosNode {
     namespace: String,
     name: String,
     remaps: Vec<RemapRule>,
+    tap: Option<Tap>,
 }
 
 impl RosNode {
@@ -76,7 +78,14 @@ impl RosNode {
             namespace: namespace.to_owned(),
             name: name.to_owned(),
             remaps,
+            tap: None,
         })
+    }
+
+    /// Copies what the publishers created from now on publish to `tap`
+    /// (those on topics it takes), as well as to DDS.
+    pub fn set_tap(&mut self, tap: Option<Tap>) {
+        self.tap = tap;
     }
 
     /// The node's namespace.
@@ -115,20 +124,27 @@ impl RosNode {
         Ok((resolved, t))
     }
 
-    /// A publisher on `topic` (a ROS name, resolved and remapped).
+    /// A publisher on `topic` (a ROS name, resolved and remapped), tapped
+    /// when the node has a tap ([`RosNode::set_tap`]) that takes it.
     pub fn publisher<T: Serialize>(
         &mut self,
         topic: &str,
         type_name: MessageTypeName,
         qos: QosProfile,
-    ) -> Result<Publisher<T>, NodeError> {
+    ) -> Result<Pub<T>, NodeError> {
         let (resolved, t) = self.topic(topic, type_name, &qos)?;
-        self.node
+        let inner = self
+            .node
             .create_publisher(&t, Some(qos))
             .map_err(|e| NodeError::Create {
                 what: format!("publisher on {resolved}"),
                 message: e.to_string(),
-            })
+            })?;
+        let tap = self.tap.as_ref().and_then(|tap| {
+            tap.channel(&resolved, std::any::type_name::<T>())
+                .map(|c| (tap.clone(), c))
+        });
+        Ok(Pub::new(inner, tap))
     }
 
     /// A subscription to `topic` (a ROS name, resolved and remapped).

@@ -213,7 +213,7 @@ struct SecuredRobot {
     cmd_vel: ros2_client::Subscription<Twist>,
     reward: ros2_client::Subscription<Reward>,
     /// The brain's writer, to show the robot's own traffic flows.
-    brain_cmd: ros2_client::Publisher<Twist>,
+    brain_cmd: snn_nav_ros::Pub<Twist>,
     /// The GUIDs of the two participants.
     participants: [GUID; 2],
 }

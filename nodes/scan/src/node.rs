@@ -4,14 +4,14 @@
 
 use std::time::Duration;
 
-use ros2_client::{Context, NodeOptions, Publisher};
+use ros2_client::{Context, NodeOptions};
 use snn_nav_config::{LiveParams, Params, RadiationType, ScanParams, Sector};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::sensor_msgs::{LaserScan, Range};
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
-use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{Pub, PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use tokio::sync::mpsc;
 use tracing::info;
 
@@ -46,7 +46,7 @@ pub struct ScanSummary {
 /// The scan_to_range node, ready to run.
 pub struct ScanNode {
     params: ScanParams,
-    ranges: [Publisher<Range>; 2],
+    ranges: [Pub<Range>; 2],
     incoming: mpsc::Receiver<Result<LaserScan, String>>,
     throttle: WarnThrottle,
     summary: ScanSummary,

@@ -18,7 +18,7 @@
 
 use std::time::{Duration, Instant};
 
-use ros2_client::{Context, NodeOptions, Publisher};
+use ros2_client::{Context, NodeOptions};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{ColourReading, EpisodeEvent, Reward};
@@ -29,7 +29,7 @@ use snn_nav_msgs::std_msgs::Float64MultiArray;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::reader::spawn_reader;
-use snn_nav_ros::{PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
+use snn_nav_ros::{Pub, PublishExt, RosNode, Tap, WarnThrottle, qos, warn_throttled};
 use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
 use snn_nav_wire::commands::{self, BadCommand};
 use snn_nav_wire::{episode, odometry, reward, sensors};
@@ -180,9 +180,9 @@ enum Incoming {
 /// The ultrasonic publishers, in the `Range` layout chosen.
 enum RangePubs {
     /// Jazzy's layout.
-    Jazzy([Publisher<Range>; 2]),
+    Jazzy([Pub<Range>; 2]),
     /// Humble's layout (no `variance`).
-    Humble([Publisher<RangeHumble>; 2]),
+    Humble([Pub<RangeHumble>; 2]),
 }
 
 impl RangePubs {
@@ -196,11 +196,11 @@ impl RangePubs {
 
 struct Pubs {
     us: RangePubs,
-    colour: [Publisher<ColourReading>; 2],
-    odom: Publisher<Odometry>,
-    clock: Publisher<Clock>,
-    reward: Publisher<Reward>,
-    episode: Publisher<EpisodeEvent>,
+    colour: [Pub<ColourReading>; 2],
+    odom: Pub<Odometry>,
+    clock: Pub<Clock>,
+    reward: Pub<Reward>,
+    episode: Pub<EpisodeEvent>,
 }
 
 /// The simulator node, ready to [`run`](SimulatorNode::run).
@@ -245,7 +245,21 @@ impl SimulatorNode {
         remaps: Vec<RemapRule>,
         params: SimulatorParams,
     ) -> Result<(Self, SimulatorHandle), SimulatorError> {
+        Self::new_tapped(ctx, namespace, name, remaps, params, None)
+    }
+
+    /// [`Self::new`], its publishers copying what they publish to `tap`
+    /// (a recording in the same process).
+    pub fn new_tapped(
+        ctx: &Context,
+        namespace: &str,
+        name: &str,
+        remaps: Vec<RemapRule>,
+        params: SimulatorParams,
+        tap: Option<Tap>,
+    ) -> Result<(Self, SimulatorHandle), SimulatorError> {
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
+        node.set_tap(tap);
         let sensor = snn_nav_wire::inputs::sensor_qos(&params.sensor_qos);
         let us = match params.range_layout {
             RangeLayout::Jazzy => RangePubs::Jazzy([

@@ -202,11 +202,13 @@ where
             "SetParametersAtomically",
         )?,
     };
-    let events = node.publisher(
-        EVENTS_TOPIC,
-        MessageTypeName::new("rcl_interfaces", "ParameterEvent"),
-        events_qos(),
-    )?;
+    let events = node
+        .publisher(
+            EVENTS_TOPIC,
+            MessageTypeName::new("rcl_interfaces", "ParameterEvent"),
+            events_qos(),
+        )?
+        .into_inner();
     let shared = Arc::new(Shared {
         live: Mutex::new(live),
         events,
