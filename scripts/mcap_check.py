@@ -19,6 +19,7 @@ def main():
     stream = "--stream" in args
     path = [a for a in args if a != "--stream"][0]
     out = {"topics": {}, "error": None, "summary_counts": None}
+    times = {}
     with open(path, "rb") as f:
         if stream:
             reader = NonSeekingReader(f, decoder_factories=[DecoderFactory()])
@@ -47,6 +48,7 @@ def main():
                     },
                 )
                 t["count"] += 1
+                times.setdefault(channel.topic, set()).add(message.log_time)
                 if message.log_time < t["last_log_time"]:
                     t["monotonic"] = False
                 t["last_log_time"] = message.log_time
@@ -66,7 +68,10 @@ def main():
                     t["values"].append([decoded.radiation_type, decoded.max_range])
         except Exception as e:  # a file cut short ends in an error
             out["error"] = f"{type(e).__name__}: {e}"
-    for t in out["topics"].values():
+    for topic, t in out["topics"].items():
+        # A frame re-sent by the lockstep (no command came in time) is
+        # published again with the same stamp: counted once here.
+        t["distinct_log_times"] = len(times.get(topic, ()))
         if len(t["values"]) > 200:
             t["values"] = t["values"][:200]
     json.dump(out, sys.stdout)

@@ -86,6 +86,7 @@ pub fn run(args: &RecordArgs, out: &mut dyn Write) -> anyhow::Result<()> {
                     .map(|p| std::net::SocketAddr::from(([127, 0, 0, 1], p))),
                 world: Some(world),
                 cmd_vel_stamped: args.twist_stamped,
+                writer_init: None,
             },
         )?;
         if let Some(f) = &args.file {

@@ -4,7 +4,8 @@
 //! `ros2msg` schema and CDR messages that decode, counted as the nodes
 //! published them, log times monotonic. A file cut short still reads up to
 //! its last whole chunk, and the recording gives back the results the
-//! launcher heard, which `snn-nav figures --from RUN.mcap` draws.
+//! launcher heard, which `snn-nav figures --from RUN.mcap` draws. Nodes run
+//! by hand with `-p record:=FILE` each record what they publish.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -90,25 +91,36 @@ fn a_recorded_run_reads_back_with_an_independent_reader() {
     }
 
     // Counted as published: the simulator publishes the sensors, odometry,
-    // clock and reward once per frame, the brain a command, its dopamine
-    // and spike counts once per frame it answers (lockstep: all of them).
+    // clock and reward once per frame (a frame the lockstep re-sent, twice),
+    // the brain a command, its dopamine and spike counts once per frame it
+    // answers (lockstep: all of them), stamped (or logged) at the frame's
+    // time: every frame's time is on every per-frame topic.
     let frames = count(&v, "/odom");
-    let per_frame = [
+    let distinct = |t: &str| v["topics"][t]["distinct_log_times"].as_u64().unwrap_or(0);
+    let sent = [
         "/ultrasonic/left",
         "/ultrasonic/right",
         "/colour/left",
         "/colour/right",
         "/clock",
         "/reward",
-        "/cmd_vel",
-        "/brain/dopamine",
-        "/brain/spike_counts",
         "/tf",
     ];
-    let counts: Vec<(&str, u64)> = per_frame.iter().map(|t| (*t, count(&v, t))).collect();
+    let counts: Vec<(&str, u64)> = sent.iter().map(|t| (*t, count(&v, t))).collect();
     assert!(
         counts.iter().all(|(_, n)| *n == frames),
         "{frames} odometry messages, but {counts:?}"
+    );
+    let answered = ["/cmd_vel", "/brain/dopamine", "/brain/spike_counts"];
+    let times: Vec<(&str, u64)> = sent
+        .iter()
+        .chain(&answered)
+        .map(|t| (*t, distinct(t)))
+        .collect();
+    let frames = distinct("/odom");
+    assert!(
+        times.iter().all(|(_, n)| *n == frames),
+        "{frames} frame times, but {times:?}"
     );
     // 20 s of training and two testing episodes of at most 5 s, 10 ms each.
     assert!((2_000..=3_100).contains(&frames), "{frames} frames");
@@ -310,6 +322,124 @@ fn the_live_view_streams_subscribed_channels_while_the_run_trains() {
         "{} odometry, {weights} weights",
         odom.len()
     );
-    assert!(odom.windows(2).all(|w| w[0] < w[1]), "{odom:?}");
+    // Non-decreasing: a frame the lockstep re-sent has its first's stamp.
+    assert!(odom.windows(2).all(|w| w[0] <= w[1]), "{odom:?}");
     run.join().unwrap().unwrap();
+}
+
+/// A node run by hand in lockstep with `-p record:=FILE`.
+fn recording_node(which: &str, domain: u16, file: &Path, params: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_snn-nav"));
+    c.args(["node", which, "--ros-args", "-p"])
+        .arg(format!("record:={}", file.display()))
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env_remove("RUST_LOG")
+        .env_remove("SNN_NAV_DDS_INTERFACES")
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    for p in params {
+        c.args(["-p", p]);
+    }
+    c
+}
+
+#[test]
+fn nodes_run_by_hand_record_what_they_publish() {
+    let dir = tempfile::tempdir().unwrap();
+    let (sim_file, brain_file) = (dir.path().join("sim.mcap"), dir.path().join("brain.mcap"));
+    let domain = 192;
+    let sim = recording_node(
+        "simulator",
+        domain,
+        &sim_file,
+        &["episodes.count:=2", "world.episode.timeout:=5.0"],
+    );
+    let brain = recording_node("brain", domain, &brain_file, &["require_reward:=false"]);
+    let long = std::time::Duration::from_secs(120);
+    let mut sim = snn_nav_testkit::Running::spawn("simulator", sim, long);
+    let mut brain = snn_nav_testkit::Running::spawn("brain", brain, long);
+    let out = sim.wait().clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}\n{err}", out.status);
+    assert!(
+        err.contains("recorded ") && err.contains("sim.mcap"),
+        "{err}"
+    );
+    // SIGINT, as a user's Ctrl-C: the brain closes its file before it exits.
+    let int = Command::new("kill")
+        .args(["-INT", &brain.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(int.success());
+    let out = brain.wait().clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("recorded ") && err.contains("brain.mcap"),
+        "{err}"
+    );
+
+    // The simulator's file: its own topics and the view, nothing of the
+    // brain's.
+    let s = check(&sim_file, false);
+    assert!(s["error"].is_null(), "{}", s["error"]);
+    let frames = s["topics"]["/odom"]["distinct_log_times"].as_u64().unwrap();
+    assert!((100..=1_100).contains(&frames), "{frames} frames");
+    for t in [
+        "/ultrasonic/left",
+        "/ultrasonic/right",
+        "/colour/left",
+        "/colour/right",
+        "/clock",
+        "/reward",
+        "/tf",
+    ] {
+        assert_eq!(count(&s, t), count(&s, "/odom"), "{t}");
+    }
+    for t in ["/episode", "/arena", "/path"] {
+        assert!(count(&s, t) > 0, "{t}: {s}");
+    }
+    assert!(s["topics"]["/cmd_vel"].is_null(), "{s}");
+    // The brain's file: its command, dopamine, spike counts (one per frame
+    // it answered) and weights, and no sensor.
+    let b = check(&brain_file, false);
+    assert!(b["error"].is_null(), "{}", b["error"]);
+    let answered = b["topics"]["/brain/spike_counts"]["distinct_log_times"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        answered + 1 >= frames && answered <= frames,
+        "{answered} of {frames}"
+    );
+    for (t, ty) in [
+        ("/cmd_vel", "geometry_msgs/msg/Twist"),
+        ("/brain/dopamine", "std_msgs/msg/Float32"),
+        ("/brain/spike_counts", "snn_nav_msgs/msg/SpikeCounts"),
+        ("/brain/group_weights", "snn_nav_msgs/msg/GroupWeights"),
+    ] {
+        assert_eq!(b["topics"][t]["schema"], ty, "{t}");
+        assert_eq!(b["topics"][t]["monotonic"], true, "{t}");
+        assert!(count(&b, t) > 0, "{t}");
+    }
+    assert!(b["topics"]["/odom"].is_null(), "{b}");
+}
+
+#[test]
+fn the_launcher_refuses_a_node_record_parameter() {
+    let mut o: Vec<String> = OVERRIDES.iter().map(|s| s.to_string()).collect();
+    o.push("brain:record:=x.mcap".into());
+    let c = Configs::load(&[], &o).unwrap();
+    let e = dds::run_dds_blocking_with(
+        &c,
+        &dds::Placement::loopback(DOMAIN),
+        true,
+        &dds::RunOptions::default(),
+    )
+    .map(|_| ())
+    .unwrap_err();
+    let e = format!("{e:#}");
+    assert!(
+        e.contains("brain:record:=x.mcap") && e.contains("--record"),
+        "{e}"
+    );
 }

@@ -5,7 +5,7 @@
 //! A bench binary: `cargo bench -p snn-nav-launcher --bench record_cost`.
 //!
 //! The two settings alternate, `REPS` runs each, every run on a domain of
-//! its own; node start-up (and the recorder's matching) is included. The
+//! its own; node start-up is included. The
 //! machine is shared: compare the figures of one run.
 
 mod common;
@@ -15,8 +15,8 @@ use std::time::Instant;
 use common::{median, training_only};
 use snn_nav_launcher::dds;
 
-const SIM_S: f64 = 100.0;
-const REPS: u16 = 3;
+const SIM_S: f64 = 200.0;
+const REPS: u16 = 5;
 
 fn main() {
     let c = training_only(SIM_S);
@@ -33,8 +33,8 @@ fn main() {
     };
     let (mut plain, mut recorded) = (Vec::new(), Vec::new());
     for k in 0..REPS {
-        plain.push(run(182 + 2 * k, false));
-        recorded.push(run(183 + 2 * k, true));
+        plain.push(run(210 + 2 * k, false));
+        recorded.push(run(211 + 2 * k, true));
     }
     let bytes: u64 = std::fs::read_dir(dir.path())
         .expect("recordings")

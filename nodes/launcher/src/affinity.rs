@@ -67,6 +67,32 @@ pub fn pin_to_one_cpu() -> io::Result<Pinned> {
     Ok(Pinned { cpu: None })
 }
 
+/// Moves the calling thread off the CPU it is pinned to, onto every other
+/// online CPU: for a thread created inside the pinned region that works
+/// on its own (the recording's writer), so that its work does not take
+/// the lockstep's CPU. Best effort and a no-op on a one-CPU machine or
+/// outside Linux; it never wakes the lockstep (no message is waited on).
+pub fn off_the_pinned_cpu() {
+    #[cfg(target_os = "linux")]
+    {
+        use nix::sched::{CpuSet, sched_getaffinity, sched_setaffinity};
+        use nix::unistd::Pid;
+        let me = Pid::from_raw(0);
+        let Ok(now) = sched_getaffinity(me) else {
+            return;
+        };
+        let mut others = CpuSet::new();
+        for c in 0..CpuSet::count() {
+            if !now.is_set(c).unwrap_or(true) {
+                let _ = others.set(c);
+            }
+        }
+        // The kernel keeps only the CPUs the process may use; a set with
+        // none of them (a one-CPU machine) is refused and the thread stays.
+        let _ = sched_setaffinity(me, &others);
+    }
+}
+
 #[cfg(target_os = "linux")]
 impl Drop for Pinned {
     fn drop(&mut self) {

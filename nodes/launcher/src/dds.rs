@@ -125,15 +125,26 @@ pub async fn start(c: &Configs, place: &Placement) -> anyhow::Result<Running> {
     start_with(c, place, &RunOptions::default()).await
 }
 
-/// [`start`], and the recorder on the launcher's participant when
-/// `opts.record` names a file (it has matched the nodes' publishers when
-/// this returns, so that the first samples are recorded too).
+/// [`start`], and the recorder when `opts.record` names a file or
+/// `opts.live` an address: it taps the nodes' publishers, so it has every
+/// message from the first, and DDS carries no more than without it.
 pub async fn start_with(
     c: &Configs,
     place: &Placement,
     opts: &RunOptions,
 ) -> anyhow::Result<Running> {
     let (domain, scope, ns) = (place.domain, &place.scope, place.namespace.as_str());
+    // One file of both nodes, from the launcher's option, rather than a
+    // file per node that would be silently ignored here.
+    for (node, file) in [
+        ("simulator", &c.sim.record),
+        ("brain", &c.brain.node.record),
+    ] {
+        anyhow::ensure!(
+            file.is_empty(),
+            "{node}:record:={file}: the launcher records both nodes into one file with --record FILE"
+        );
+    }
     let mut sim_p = c.sim.clone();
     sim_p.time_mode = TimeMode::Lockstep;
     sim_p.episodes.autostart = false;
@@ -153,10 +164,41 @@ pub async fn start_with(
     let sim_ctx = context("simulator")?;
     let brain_ctx = context("brain")?;
     let own_ctx = context("launcher")?;
-    let (sim, sim_handle) = SimulatorNode::new(&sim_ctx, ns, "simulator", place.remaps(), sim_p)?;
-    let (brain, brain_handle) = BrainNode::new(&brain_ctx, ns, "brain", place.remaps(), brain_p)?;
-
     let mut me = RosNode::new(&own_ctx, ns, "launcher", place.remaps(), NodeOptions::new())?;
+    // The recorder is fed by the nodes' publishers (a tap), not by DDS
+    // readers of its own: it must exist before them.
+    let (recorder, tap) = if opts.record.is_some() || opts.live.is_some() {
+        let (rec, tap) = Recorder::tapped(
+            |t| me.resolve(t),
+            RecordOptions {
+                path: opts.record.clone(),
+                live: opts.live,
+                world: Some(c.sim.world.clone()),
+                cmd_vel_stamped: c.brain.node.cmd_vel_type == CmdVelType::TwistStamped,
+                writer_init: Some(crate::affinity::off_the_pinned_cpu),
+            },
+        )?;
+        (Some(rec), Some(tap))
+    } else {
+        (None, None)
+    };
+    let (sim, sim_handle) = SimulatorNode::new_tapped(
+        &sim_ctx,
+        ns,
+        "simulator",
+        place.remaps(),
+        sim_p,
+        tap.clone(),
+    )?;
+    let (brain, brain_handle) =
+        BrainNode::new_tapped(&brain_ctx, ns, "brain", place.remaps(), brain_p, tap)?;
+    if let Some(rec) = &recorder {
+        rec.ready();
+        for r in rec.refused() {
+            tracing::debug!("recording: not recorded, a type it does not know: {r}");
+        }
+    }
+
     let (tx, mut rx) = mpsc::channel::<Msg>(65_536);
     let events =
         me.subscription::<EpisodeEvent>("episode", EpisodeEvent::type_name(), qos::events())?;
@@ -172,20 +214,6 @@ pub async fn start_with(
         qos::reliable(),
     )?;
     spawn_reader(weights, tx, |r| r.map_or_else(Msg::Bad, Msg::Weights));
-    let recorder = if opts.record.is_some() || opts.live.is_some() {
-        Some(Recorder::start(
-            &mut me,
-            RecordOptions {
-                path: opts.record.clone(),
-                live: opts.live,
-                world: Some(c.sim.world.clone()),
-                cmd_vel_stamped: c.brain.node.cmd_vel_type == CmdVelType::TwistStamped,
-            },
-        )?)
-    } else {
-        None
-    };
-
     let heard = Arc::new(Mutex::new(Heard::default()));
     let h = heard.clone();
     let every = u64::from(c.launcher.protocol.record.trajectory_every.max(1));
@@ -223,30 +251,8 @@ pub async fn start_with(
         brain.run().await.context("brain node")?;
         Ok(())
     });
-    if let Some(rec) = &recorder {
-        if let Some(a) = rec.live_addr() {
-            tracing::info!("live view: ws://{a} (Foxglove: open connection, Foxglove WebSocket)");
-        }
-        let missing = rec
-            .wait_matched(&own_ctx.domain_participant(), Duration::from_secs(10))
-            .await;
-        if !missing.is_empty() {
-            tracing::warn!("recording: no publisher in 10 s on {}", missing.join(", "));
-        }
-        let nodes = [sim_ctx.domain_participant(), brain_ctx.domain_participant()];
-        let unseen = rec
-            .wait_seen(
-                &own_ctx.domain_participant(),
-                &nodes,
-                Duration::from_secs(10),
-            )
-            .await;
-        if !unseen.is_empty() {
-            tracing::warn!(
-                "recording: the nodes have not discovered the recorder on {} in 10 s",
-                unseen.join(", ")
-            );
-        }
+    if let Some(a) = recorder.as_ref().and_then(Recorder::live_addr) {
+        tracing::info!("live view: ws://{a} (Foxglove: open connection, Foxglove WebSocket)");
     }
     Ok(Running {
         sim: sim_handle,

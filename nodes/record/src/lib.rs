@@ -5,9 +5,12 @@
 //! * [`schema`]: `ros2msg` schemas from the project's `.msg` files;
 //! * [`file`]: the MCAP file (one channel per topic, CDR payloads,
 //!   uncompressed chunks flushed as they fill);
-//! * [`recorder`]: a DDS subscriber to every topic of the simulator and
-//!   brain nodes, writing what arrives, plus the view's topics from
+//! * [`recorder`]: every topic of the simulator and brain nodes, tapped
+//!   from their publishers in the same process or read over DDS, plus the
+//!   view's topics from
 //!   [`scene`] (the pose as `/tf`, the arena and path as markers);
+//! * [`node_record`]: a node recording what it publishes (its `record`
+//!   parameter);
 //! * [`live`]: the live view, a Foxglove WebSocket server streaming the
 //!   same channels while the run trains;
 //! * [`replay`]: a recording read back into the experiment's results, for
@@ -15,11 +18,13 @@
 
 pub mod file;
 pub mod live;
+pub mod node_record;
 pub mod recorder;
 pub mod replay;
 pub mod scene;
 pub mod schema;
 
 pub use file::{McapFile, RecordError};
+pub use node_record::NodeRecording;
 pub use recorder::{Out, RecordOptions, RecordSummary, Recorder};
 pub use replay::{ReplayError, Replayed, replay};

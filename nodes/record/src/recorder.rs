@@ -1,14 +1,17 @@
-//! The recorder: a DDS subscription to every topic of the nodes on a
-//! participant of its own choosing (the launcher's), each message passed
-//! on as CDR, plus the view topics (`/tf`, `arena`, `path`,
+//! The recorder: every topic of the simulator and brain nodes, each
+//! message as CDR, plus the view topics (`/tf`, `arena`, `path`,
 //! `success_rate`) derived from `odom` and `episode`; into an MCAP file,
-//! to the live view's clients, or both. A thread of its own writes them,
+//! to the live view's clients, or both. It is fed either by a tap on the
+//! publishers of nodes in its own process ([`Recorder::tapped`]: what
+//! `snn-nav run --record` and a node's `record` parameter use, at no extra
+//! DDS traffic) or by DDS readers of its own ([`Recorder::start`]: what
+//! `snn-nav record` uses for nodes elsewhere). A thread of its own writes,
 //! so that disk writes never stall the lockstep.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::net::{SocketAddr, TcpListener};
 use std::path::PathBuf;
-use std::sync::mpsc;
+use std::sync::{Arc, Mutex, mpsc};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -16,15 +19,17 @@ use futures::StreamExt;
 use ros2_client::QosProfile as QosPolicies;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
+use snn_nav_msgs::builtin_interfaces::Time;
 use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{ColourReading, EpisodeEvent, GroupWeights, Reward, SpikeCounts};
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_msgs::rosgraph_msgs::Clock;
 use snn_nav_msgs::sensor_msgs::Range;
-use snn_nav_msgs::std_msgs::{Float32, Float64MultiArray, Header, String as RosString};
-use snn_nav_msgs::{RosMessage, to_cdr};
-use snn_nav_ros::{RosNode, qos};
-use snn_nav_wire::time::{stamp_ns, time_ns};
+use snn_nav_msgs::std_msgs::{Float32, Float64MultiArray, String as RosString};
+use snn_nav_msgs::{RosMessage, from_cdr, to_cdr};
+use snn_nav_ros::names::NameError;
+use snn_nav_ros::{RosNode, Tap, TapSink, qos};
+use snn_nav_wire::time::time_ns;
 use snn_nav_world::WorldConfig;
 
 use crate::file::{McapFile, RecordError};
@@ -45,6 +50,9 @@ pub struct RecordOptions {
     pub world: Option<WorldConfig>,
     /// Whether `cmd_vel` carries `TwistStamped` (else `Twist`).
     pub cmd_vel_stamped: bool,
+    /// Called first on the writer's thread (the launcher moves it off the
+    /// lockstep's CPU).
+    pub writer_init: Option<fn()>,
 }
 
 /// How long the writer sleeps between batches.
@@ -56,21 +64,94 @@ const MAX_DRAIN: u32 = 100;
 
 /// What the writer thread is handed.
 enum Item {
-    /// A message of channel `channel` (index into the topic list), its
-    /// stamp if it has one.
-    Message {
-        channel: usize,
-        stamp: Option<u64>,
-        cdr: Vec<u8>,
-    },
-    /// An `odom` message, for `/tf` and `/path`.
-    Odom(Box<Odometry>),
-    /// An `episode` message, for `/arena`.
-    Episode(Box<EpisodeEvent>),
+    /// A new channel; channels are numbered in the order they come.
+    Channel(Topic),
+    /// Every channel there will be is known: the live view starts.
+    Ready,
+    /// A message of channel `channel`, as CDR.
+    Message { channel: usize, cdr: Vec<u8> },
     /// A message that did not decode.
     Bad(String, String),
     /// Finish the file.
     Finish,
+}
+
+/// What the view derives from a channel's messages besides recording them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    /// `odom`: `/tf` and `/path`.
+    Odom,
+    /// `episode`: `/arena`.
+    Episode,
+}
+
+/// A message type the recorder knows: its ROS name, whether it starts
+/// with a `builtin_interfaces/Time` (a header's stamp, or `Clock`), read
+/// for the log time, and what the view makes of it.
+#[derive(Debug, Clone, Copy)]
+struct Kind {
+    package: &'static str,
+    name: &'static str,
+    stamped: bool,
+    side: Option<Side>,
+}
+
+fn kind<T: RosMessage>(stamped: bool, side: Option<Side>) -> Kind {
+    Kind {
+        package: T::PACKAGE,
+        name: T::NAME,
+        stamped,
+        side,
+    }
+}
+
+/// Every type the nodes publish, by Rust type (`std::any::type_name`):
+/// a publisher of another type (a Humble-layout `Range`, the parameter
+/// events) is not recorded.
+fn kinds() -> HashMap<&'static str, Kind> {
+    use std::any::type_name;
+    [
+        (type_name::<Range>(), kind::<Range>(true, None)),
+        (
+            type_name::<ColourReading>(),
+            kind::<ColourReading>(true, None),
+        ),
+        (
+            type_name::<Odometry>(),
+            kind::<Odometry>(true, Some(Side::Odom)),
+        ),
+        (type_name::<Clock>(), kind::<Clock>(true, None)),
+        (type_name::<Reward>(), kind::<Reward>(true, None)),
+        (
+            type_name::<EpisodeEvent>(),
+            kind::<EpisodeEvent>(true, Some(Side::Episode)),
+        ),
+        (
+            type_name::<TwistStamped>(),
+            kind::<TwistStamped>(true, None),
+        ),
+        (type_name::<Twist>(), kind::<Twist>(false, None)),
+        (type_name::<Float32>(), kind::<Float32>(false, None)),
+        (type_name::<SpikeCounts>(), kind::<SpikeCounts>(true, None)),
+        (
+            type_name::<GroupWeights>(),
+            kind::<GroupWeights>(true, None),
+        ),
+        (type_name::<RosString>(), kind::<RosString>(false, None)),
+        (
+            type_name::<Float64MultiArray>(),
+            kind::<Float64MultiArray>(false, None),
+        ),
+    ]
+    .into()
+}
+
+/// One recorded topic.
+#[derive(Debug, Clone)]
+struct Topic {
+    /// Fully resolved name.
+    resolved: String,
+    kind: Kind,
 }
 
 /// What a finished recording holds.
@@ -135,35 +216,65 @@ impl Out {
 pub struct Recorder {
     tx: mpsc::Sender<Item>,
     waited: Vec<String>,
+    tap: Option<Arc<RecorderTap>>,
     writer: Option<JoinHandle<Result<u64, RecordError>>>,
     path: Option<PathBuf>,
     live: Option<SocketAddr>,
+    cmd_vel_stamped: bool,
 }
 
-/// The channels in the file: the nodes' topics as `(resolved name,
-/// package, type)`, then the view's.
-type Channels = Vec<(String, &'static str, &'static str)>;
+/// The recorder as the nodes' [`TapSink`]: every publisher of a known type
+/// gets a channel of its own, under its resolved name.
+struct RecorderTap {
+    kinds: HashMap<&'static str, Kind>,
+    // Held while a channel is numbered and announced, so that numbers and
+    // announcements come in the same order.
+    channels: Mutex<(usize, mpsc::Sender<Item>)>,
+    refused: Mutex<Vec<String>>,
+    tx: mpsc::Sender<Item>,
+}
 
-struct Subscribe<'a> {
+impl TapSink for RecorderTap {
+    fn channel(&self, topic: &str, rust_type: &'static str) -> Option<u32> {
+        let Some(kind) = self.kinds.get(rust_type) else {
+            let mut r = self.refused.lock().expect("tap lock");
+            r.push(format!("{topic} ({rust_type})"));
+            return None;
+        };
+        let mut c = self.channels.lock().expect("tap lock");
+        let number = c.0;
+        c.1.send(Item::Channel(Topic {
+            resolved: topic.into(),
+            kind: *kind,
+        }))
+        .ok()?;
+        c.0 += 1;
+        u32::try_from(number).ok()
+    }
+
+    fn message(&self, channel: u32, cdr: Vec<u8>) {
+        // The writer gone (finished) is not the publisher's concern.
+        let _ = self.tx.send(Item::Message {
+            channel: channel as usize,
+            cdr,
+        });
+    }
+}
+
+/// The topics [`Recorder::start`] subscribes to.
+struct Declare<'a> {
     node: &'a mut RosNode,
     tx: mpsc::Sender<Item>,
-    channels: Channels,
+    kinds: HashMap<&'static str, Kind>,
+    channels: usize,
     // DDS topic names whose writers `wait_matched` waits for.
     waited: Vec<String>,
 }
 
-impl Subscribe<'_> {
+impl Declare<'_> {
     /// Subscribes to `topic` as `T`; every sample goes to the writer as
-    /// CDR, and `side` may add an item of its own (odom, episode).
-    /// [`Recorder::wait_matched`] waits for its writer when `wait`.
-    fn topic<T>(
-        &mut self,
-        wait: bool,
-        topic: &str,
-        qos: QosPolicies,
-        stamp: fn(&T) -> Option<u64>,
-        side: Option<fn(&T) -> Item>,
-    ) -> Result<(), RecordError>
+    /// CDR. [`Recorder::wait_matched`] waits for its writer when `wait`.
+    fn topic<T>(&mut self, wait: bool, topic: &str, qos: QosPolicies) -> Result<(), RecordError>
     where
         T: RosMessage + Serialize + DeserializeOwned + Send + Sync + 'static,
     {
@@ -175,8 +286,13 @@ impl Subscribe<'_> {
             .node
             .subscription::<T>(topic, T::type_name(), qos)
             .map_err(|e| RecordError::Subscribe(e.to_string()))?;
-        let channel = self.channels.len();
-        self.channels.push((resolved.clone(), T::PACKAGE, T::NAME));
+        let kind = self.kinds[std::any::type_name::<T>()];
+        let channel = self.channels;
+        self.channels += 1;
+        let _ = self.tx.send(Item::Channel(Topic {
+            resolved: resolved.clone(),
+            kind,
+        }));
         if wait {
             self.waited.push(format!("rt{resolved}"));
         }
@@ -184,24 +300,15 @@ impl Subscribe<'_> {
         tokio::spawn(async move {
             let mut stream = Box::pin(sub.async_stream());
             while let Some(r) = stream.next().await {
-                let items = match r {
+                let item = match r.map_err(|e| e.to_string()) {
                     Ok((m, _info)) => match to_cdr(&m) {
-                        Ok(cdr) => {
-                            let first = Item::Message {
-                                channel,
-                                stamp: stamp(&m),
-                                cdr,
-                            };
-                            [Some(first), side.map(|f| f(&m))]
-                        }
-                        Err(e) => [Some(Item::Bad(resolved.clone(), e.to_string())), None],
+                        Ok(cdr) => Item::Message { channel, cdr },
+                        Err(e) => Item::Bad(resolved.clone(), e.to_string()),
                     },
-                    Err(e) => [Some(Item::Bad(resolved.clone(), e.to_string())), None],
+                    Err(e) => Item::Bad(resolved.clone(), e),
                 };
-                for item in items.into_iter().flatten() {
-                    if tx.send(item).is_err() {
-                        return;
-                    }
+                if tx.send(item).is_err() {
+                    return;
                 }
             }
         });
@@ -209,8 +316,25 @@ impl Subscribe<'_> {
     }
 }
 
-fn header_stamp(h: &Header) -> Option<u64> {
-    Some(stamp_ns(h))
+/// The log time of a message that starts with a `builtin_interfaces/Time`:
+/// the CDR encapsulation header (byte order in its second byte), then
+/// `int32 sec`, `uint32 nanosec`.
+fn cdr_stamp(cdr: &[u8]) -> Option<u64> {
+    let word = |i: usize| -> Option<[u8; 4]> { cdr.get(i..i + 4)?.try_into().ok() };
+    let (sec, nsec) = (word(4)?, word(8)?);
+    let little = cdr.get(1)? & 1 == 1;
+    let t = if little {
+        Time {
+            sec: i32::from_le_bytes(sec),
+            nanosec: u32::from_le_bytes(nsec),
+        }
+    } else {
+        Time {
+            sec: i32::from_be_bytes(sec),
+            nanosec: u32::from_be_bytes(nsec),
+        }
+    };
+    Some(time_ns(&t))
 }
 
 impl Recorder {
@@ -219,6 +343,84 @@ impl Recorder {
     /// `opts.live`. Must be called inside a tokio runtime (the readers are
     /// tasks).
     pub fn start(node: &mut RosNode, opts: RecordOptions) -> Result<Self, RecordError> {
+        let view = view_names(|t| node.resolve(t))?;
+        let mut rec = Self::begin(opts, view)?;
+        let mut d = Declare {
+            node,
+            tx: rec.tx.clone(),
+            kinds: kinds(),
+            channels: 0,
+            waited: Vec::new(),
+        };
+        let sensor = qos::sensor_data_with(false, 1024);
+        let reliable = qos::sensor_data_with(true, 4096);
+        for t in ["ultrasonic/left", "ultrasonic/right"] {
+            d.topic::<Range>(true, t, sensor.clone())?;
+        }
+        for t in ["colour/left", "colour/right"] {
+            d.topic::<ColourReading>(true, t, sensor.clone())?;
+        }
+        d.topic::<Odometry>(true, "odom", sensor.clone())?;
+        d.topic::<Clock>(true, "/clock", qos::clock())?;
+        d.topic::<Reward>(true, "reward", reliable.clone())?;
+        d.topic::<EpisodeEvent>(true, "episode", qos::events())?;
+        if rec.cmd_vel_stamped {
+            d.topic::<TwistStamped>(true, "cmd_vel", reliable.clone())?;
+        } else {
+            d.topic::<Twist>(true, "cmd_vel", reliable.clone())?;
+        }
+        d.topic::<Float32>(true, "brain/dopamine", reliable.clone())?;
+        d.topic::<SpikeCounts>(true, "brain/spike_counts", sensor)?;
+        d.topic::<GroupWeights>(true, "brain/group_weights", reliable.clone())?;
+        // Only a user publishes these two: not waited for.
+        d.topic::<RosString>(false, "brain/phase", reliable.clone())?;
+        d.topic::<Float64MultiArray>(false, "wheel_commands", reliable)?;
+        rec.waited = d.waited;
+        rec.ready();
+        Ok(rec)
+    }
+
+    /// Records the nodes of this process through a tap instead of DDS
+    /// readers: hand the returned [`Tap`] to the nodes (`new_tapped`) as
+    /// they are created, then call [`Recorder::ready`]. Every publisher of
+    /// a type the recorder knows becomes a channel under its resolved
+    /// name, and its messages are copied as they are published, so DDS
+    /// carries nothing more than without a recording. `resolve` names the
+    /// view's topics (`arena`, `path`, `success_rate`) as the nodes'
+    /// namespace would.
+    pub fn tapped(
+        resolve: impl Fn(&str) -> Result<String, NameError>,
+        opts: RecordOptions,
+    ) -> Result<(Self, Tap), RecordError> {
+        let view = view_names(resolve)?;
+        let mut rec = Self::begin(opts, view)?;
+        let tap = Arc::new(RecorderTap {
+            kinds: kinds(),
+            channels: Mutex::new((0, rec.tx.clone())),
+            refused: Mutex::new(Vec::new()),
+            tx: rec.tx.clone(),
+        });
+        rec.tap = Some(tap.clone());
+        Ok((rec, tap))
+    }
+
+    /// Every channel is known (the nodes are created): the live view
+    /// starts, advertising them. A channel tapped later is recorded, but
+    /// not offered to the live view's clients.
+    pub fn ready(&self) {
+        let _ = self.tx.send(Item::Ready);
+    }
+
+    /// The publishers the tap did not take, as `topic (Rust type)`: types
+    /// the recorder does not know. Empty for a recorder that subscribes.
+    pub fn refused(&self) -> Vec<String> {
+        self.tap
+            .as_ref()
+            .map(|t| t.refused.lock().expect("tap lock").clone())
+            .unwrap_or_default()
+    }
+
+    fn begin(opts: RecordOptions, view: [String; 3]) -> Result<Self, RecordError> {
         let file = opts.path.as_deref().map(McapFile::create).transpose()?;
         let listener = opts
             .live
@@ -226,128 +428,30 @@ impl Recorder {
             .transpose()?;
         let live = listener.as_ref().and_then(|l| l.local_addr().ok());
         let (tx, rx) = mpsc::channel();
-        let mut s = Subscribe {
-            node,
-            tx: tx.clone(),
-            channels: Vec::new(),
-            waited: Vec::new(),
-        };
-        let sensor = qos::sensor_data_with(false, 1024);
-        let reliable = qos::sensor_data_with(true, 4096);
-        s.topic::<Range>(
-            true,
-            "ultrasonic/left",
-            sensor.clone(),
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        s.topic::<Range>(
-            true,
-            "ultrasonic/right",
-            sensor.clone(),
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        s.topic::<ColourReading>(
-            true,
-            "colour/left",
-            sensor.clone(),
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        s.topic::<ColourReading>(
-            true,
-            "colour/right",
-            sensor.clone(),
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        s.topic::<Odometry>(
-            true,
-            "odom",
-            sensor.clone(),
-            |m| header_stamp(&m.header),
-            Some(|m| Item::Odom(Box::new(m.clone()))),
-        )?;
-        s.topic::<Clock>(
-            true,
-            "/clock",
-            qos::clock(),
-            |m| Some(time_ns(&m.clock)),
-            None,
-        )?;
-        s.topic::<Reward>(
-            true,
-            "reward",
-            reliable.clone(),
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        s.topic::<EpisodeEvent>(
-            true,
-            "episode",
-            qos::events(),
-            |m| header_stamp(&m.header),
-            Some(|m| Item::Episode(Box::new(m.clone()))),
-        )?;
-        if opts.cmd_vel_stamped {
-            s.topic::<TwistStamped>(
-                true,
-                "cmd_vel",
-                reliable.clone(),
-                |m| header_stamp(&m.header),
-                None,
-            )?;
-        } else {
-            s.topic::<Twist>(true, "cmd_vel", reliable.clone(), |_| None, None)?;
-        }
-        s.topic::<Float32>(true, "brain/dopamine", reliable.clone(), |_| None, None)?;
-        s.topic::<SpikeCounts>(
-            true,
-            "brain/spike_counts",
-            sensor,
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        s.topic::<GroupWeights>(
-            true,
-            "brain/group_weights",
-            reliable.clone(),
-            |m| header_stamp(&m.header),
-            None,
-        )?;
-        // Only a user publishes these two: not waited for.
-        s.topic::<RosString>(false, "brain/phase", reliable.clone(), |_| None, None)?;
-        s.topic::<Float64MultiArray>(false, "wheel_commands", reliable, |_| None, None)?;
-        let resolve = |s: &Subscribe, t: &str| {
-            s.node
-                .resolve(t)
-                .map_err(|e| RecordError::Subscribe(format!("topic {t}: {e}")))
-        };
-        let view = [
-            resolve(&s, "arena")?,
-            resolve(&s, "path")?,
-            resolve(&s, "success_rate")?,
-        ];
-        let channels = s.channels;
-        let waited = s.waited;
-        let path = opts.path.clone();
-        let world = opts.world;
         let out = Out {
             file: file.map(|f| (f, Vec::new())),
             live: None,
             channels: Vec::new(),
         };
+        let world = opts.world;
+        let init = opts.writer_init;
         let writer = std::thread::Builder::new()
             .name("recorder".into())
-            .spawn(move || write_loop(out, listener, channels, &view, world, rx))
+            .spawn(move || {
+                if let Some(f) = init {
+                    f();
+                }
+                write_loop(out, listener, view, world, rx)
+            })
             .map_err(|e| RecordError::Live(format!("starting the recorder's thread: {e}")))?;
         Ok(Self {
             tx,
-            waited,
+            waited: Vec::new(),
+            tap: None,
             writer: Some(writer),
-            path,
+            path: opts.path,
             live,
+            cmd_vel_stamped: opts.cmd_vel_stamped,
         })
     }
 
@@ -439,26 +543,28 @@ impl Recorder {
     }
 }
 
-/// The writer thread: channels first (then the live view starts), then
-/// every item in arrival order, stamped with sim time (a message without a
-/// stamp gets the latest seen).
+/// The view's topics `arena`, `path` and `success_rate`, resolved.
+fn view_names(
+    resolve: impl Fn(&str) -> Result<String, NameError>,
+) -> Result<[String; 3], RecordError> {
+    let one = |t: &str| resolve(t).map_err(|e| RecordError::Subscribe(format!("topic {t}: {e}")));
+    Ok([one("arena")?, one("path")?, one("success_rate")?])
+}
+
+/// The writer thread: each channel as it is announced (the view's once
+/// `odom` or `episode` is), the live view once all are, and every message
+/// in arrival order, stamped with sim time (a message without a stamp
+/// gets the latest seen).
 fn write_loop(
     mut file: Out,
-    listener: Option<TcpListener>,
-    topics: Channels,
-    view: &[String; 3],
+    mut listener: Option<TcpListener>,
+    view: [String; 3],
     world: Option<WorldConfig>,
     rx: mpsc::Receiver<Item>,
 ) -> Result<u64, RecordError> {
-    for (t, p, n) in &topics {
-        file.channel_of(t, p, n)?;
-    }
-    let mut scene = Scene::new(&mut file, view, world)?;
-    if let Some(l) = listener {
-        let live = Live::serve(l, file.channels.clone())
-            .map_err(|e| RecordError::Live(format!("live view: {e}")))?;
-        file.live = Some(live);
-    }
+    let mut world = world;
+    let mut topics: Vec<(Topic, u32)> = Vec::new();
+    let mut scene: Option<Scene> = None;
     let mut now = 0u64;
     let mut finishing = false;
     let mut quiet = 0u32;
@@ -479,21 +585,46 @@ fn write_loop(
             };
             got = true;
             match item {
-                Item::Message {
-                    channel,
-                    stamp,
-                    cdr,
-                } => {
+                Item::Channel(t) => {
+                    let id = file.channel_of(&t.resolved, t.kind.package, t.kind.name)?;
+                    if t.kind.side.is_some() && scene.is_none() {
+                        scene = Some(Scene::new(&mut file, &view, world.take())?);
+                    }
+                    topics.push((t, id));
+                }
+                Item::Ready => {
+                    if let Some(l) = listener.take() {
+                        let live = Live::serve(l, file.channels.clone())
+                            .map_err(|e| RecordError::Live(format!("live view: {e}")))?;
+                        file.live = Some(live);
+                    }
+                }
+                Item::Message { channel, cdr } => {
+                    let Some((t, id)) = topics.get(channel) else {
+                        continue;
+                    };
+                    let stamp = if t.kind.stamped {
+                        cdr_stamp(&cdr)
+                    } else {
+                        None
+                    };
                     if let Some(s) = stamp {
                         now = now.max(s);
                     }
-                    file.write(channel as u32, stamp.unwrap_or(now), &cdr)?;
+                    file.write(*id, stamp.unwrap_or(now), &cdr)?;
+                    match (t.kind.side, scene.as_mut()) {
+                        (Some(Side::Odom), Some(sc)) => match from_cdr::<Odometry>(&cdr) {
+                            Ok(o) => sc.odom(&mut file, &o)?,
+                            Err(e) => undecodable(&t.resolved, &e),
+                        },
+                        (Some(Side::Episode), Some(sc)) => match from_cdr::<EpisodeEvent>(&cdr) {
+                            Ok(e) => sc.episode(&mut file, &e)?,
+                            Err(e) => undecodable(&t.resolved, &e),
+                        },
+                        _ => {}
+                    }
                 }
-                Item::Odom(o) => scene.odom(&mut file, &o)?,
-                Item::Episode(e) => scene.episode(&mut file, &e)?,
-                Item::Bad(topic, e) => {
-                    tracing::warn!("recording {topic}: undecodable message: {e}")
-                }
+                Item::Bad(topic, e) => undecodable(&topic, &e),
                 Item::Finish => finishing = true,
             }
         }
@@ -510,4 +641,42 @@ fn write_loop(
     }
     drop(file.live.take());
     file.file.map_or(Ok(0), |(f, _)| f.finish())
+}
+
+fn undecodable(topic: &str, e: &dyn std::fmt::Display) {
+    tracing::warn!("recording {topic}: undecodable message: {e}");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use snn_nav_wire::time::header;
+
+    #[test]
+    fn stamps_are_read_from_cdr_in_either_byte_order() {
+        let r = Reward {
+            header: header(12_345_678_901, "odom"),
+            ..Default::default()
+        };
+        let le = to_cdr(&r).unwrap();
+        assert_eq!(cdr_stamp(&le), Some(12_345_678_901));
+        let mut be = le.clone();
+        be[1] = 0;
+        be[4..8].reverse();
+        be[8..12].reverse();
+        assert_eq!(cdr_stamp(&be), Some(12_345_678_901));
+        let c = to_cdr(&Clock {
+            clock: snn_nav_wire::time::time(7_000_000_001),
+        })
+        .unwrap();
+        assert_eq!(cdr_stamp(&c), Some(7_000_000_001));
+        assert_eq!(cdr_stamp(&le[..11]), None);
+    }
+
+    #[test]
+    fn every_type_the_nodes_publish_is_known_and_has_a_schema() {
+        for k in kinds().values() {
+            schema::ros2msg(k.package, k.name).unwrap();
+        }
+    }
 }
