@@ -14,6 +14,7 @@ brain:
     require_reward: true            # bool, lockstep: wait for the reward of each frame too
     lockstep_grace: 0.1             # s (wall), lockstep: a frame missing sensor messages this long is completed from held readings (encoding.hold_periods)
     state_file: ""                  # path: load at start if it exists, save on shutdown ("": neither)
+    record: ""                      # path of an MCAP file recording what this node publishes ("": none; snn-nav run has --record)
     checkpoint:
       dir: ""                       # directory of periodic checkpoints ("": none)
       interval: 60.0                # s (simulated in lockstep), between checkpoints

@@ -21,6 +21,7 @@ simulator:
       reliability: best_effort      # best_effort (rclcpp's SensorDataQoS) or reliable
       depth: 5                      # count, history kept per topic
     publish_clock: true             # bool, publish /clock (simulated time)
+    record: ""                      # path of an MCAP file recording what this node publishes, plus the view's /tf and markers ("": none; snn-nav run has --record)
     noise_seed: 7                   # seed of the sensor noise generators
     faults:                         # fault injection for robustness experiments (all off by default)
       sensor_drop: 0.0              # 1, probability that each sensor message of a frame is not published

@@ -71,6 +71,8 @@ pub struct BrainNodeParams {
     /// Load the network from this file at start if it exists, and save to
     /// it on shutdown ("": neither).
     pub state_file: String,
+    /// Record what the node publishes into this MCAP file ("": none).
+    pub record: String,
     /// Periodic checkpoints.
     pub checkpoint: CheckpointParams,
     /// Seconds (simulated) between `~/group_weights` messages.

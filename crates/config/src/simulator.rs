@@ -112,6 +112,8 @@ pub struct SimulatorParams {
     pub sensor_qos: SensorQos,
     /// Publish `/clock`.
     pub publish_clock: bool,
+    /// Record what the node publishes into this MCAP file ("": none).
+    pub record: String,
     /// Frame ids.
     pub frames: Frames,
     /// The starting episode sequence.

@@ -66,6 +66,12 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "File the network is loaded from at start (if it exists) and saved to on shutdown; empty: neither",
     ),
     D::new(
+        "record",
+        T::String,
+        "",
+        "MCAP file (ROS 2 message encoding) that records every message this node publishes, as it publishes it; empty: none (snn-nav run has --record)",
+    ),
+    D::new(
         "checkpoint.dir",
         T::String,
         "",

@@ -173,6 +173,12 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "Publish the simulated time on /clock",
     ),
     D::new("noise_seed", T::Integer, "", "Seed of the sensor noise"),
+    D::new(
+        "record",
+        T::String,
+        "",
+        "MCAP file (ROS 2 message encoding) that records every message this node publishes, as it publishes it; empty: none (snn-nav run has --record)",
+    ),
     // --- Faults ------------------------------------------------------------
     D::new(
         "faults.sensor_drop",
