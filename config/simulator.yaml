@@ -79,7 +79,10 @@ simulator:
         max_range: 4.0              # m, nothing nearer reads +inf (REP-117)
         field_of_view: 0.5236       # rad, full cone angle (30 deg: HC-SR04's ~15 deg half-angle)
         rays: 5                     # count, rays sampling the cone, edges included
-        noise_std: 0.0              # m, std of additive Gaussian range noise (0 = exact)
+        # Noise (all 0: exact, today's results).
+        noise_std: 0.0              # m, constant part of the std of the additive Gaussian range noise
+        noise_fraction: 0.0         # 1, part of the range-noise std proportional to the range (std = noise_std + noise_fraction * range)
+        miss_probability: 0.0       # 1, probability that a reading is a missed echo (reads +inf, REP-117)
       colour:
         # Two wide-angle colour cameras (fisheye blob trackers) at the front,
         # looking 0.9 rad (52 deg) outwards: together they see 275 deg around
@@ -96,6 +99,7 @@ simulator:
         field_of_view: 3.0          # rad, full horizontal field of view (172 deg, fisheye)
         rays: 9                     # count, rays sampling the view for obstacles (sector centres)
         intensity_noise_std: 0.0    # 1, std of additive Gaussian intensity noise (intensity is in [0, 1])
+        miss_probability: 0.0       # 1, probability that a reading loses its detection (reads nothing seen: intensity 0)
       obstacles:
         count: 3                    # count, obstacles per scenario (the paper's headline setting)
         min_side: 0.2               # m, smallest side length
@@ -104,6 +108,12 @@ simulator:
         min_gap: 0.3                # m, smallest obstacle-obstacle distance (> robot diameter: always passable)
         wall_margin: 0.3            # m, smallest obstacle-wall distance
         colour: { r: 0.1, g: 0.3, b: 0.9, a: 1.0 }   # 1 (each component in [0, 1]), blue
+        # Moving obstacles (0 and 0: static). Each obstacle moves at `speed`
+        # in a direction, and turns at a yaw rate in [-yaw_rate, yaw_rate],
+        # both drawn from the scenario seed; it bounces off the walls, the
+        # other obstacles and the target's clearance disc.
+        speed: 0.0                  # m/s, speed of every obstacle
+        yaw_rate: 0.0               # rad/s, largest yaw rate of an obstacle
       target:
         radius: 0.1                 # m, target disc radius
         clearance: 0.3              # m, smallest distance from the disc's edge to an obstacle or wall (the target stands in free space)

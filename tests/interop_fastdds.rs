@@ -36,12 +36,7 @@ use snn_nav_world::{Obstacle, Pose2, Scenario, ScenarioSet, Target};
 fn box_left_scenario() -> Scenario {
     Scenario {
         seed: None,
-        obstacles: vec![Obstacle {
-            center: [-0.5, 0.45],
-            half_extents: [0.15, 0.15],
-            yaw: 0.0,
-            colour: BLUE,
-        }],
+        obstacles: vec![Obstacle::fixed([-0.5, 0.45], [0.15, 0.15], 0.0, BLUE)],
         target: Target {
             position: [-1.5, 1.5],
             radius: 0.1,

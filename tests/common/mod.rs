@@ -55,12 +55,7 @@ pub const BLUE: Rgba = Rgba {
 pub fn corridor_scenario() -> Scenario {
     Scenario {
         seed: None,
-        obstacles: vec![Obstacle {
-            center: [0.5, 0.0],
-            half_extents: [0.2, 0.2],
-            yaw: 0.0,
-            colour: BLUE,
-        }],
+        obstacles: vec![Obstacle::fixed([0.5, 0.0], [0.2, 0.2], 0.0, BLUE)],
         target: Target {
             position: [-1.5, 1.5],
             radius: 0.1,

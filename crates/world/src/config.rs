@@ -5,7 +5,7 @@
 //! All units are SI (m, s, rad, rad/s); angles in the robot frame follow
 //! REP-103 (x forward, y left, yaw counter-clockwise).
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
 use serde::{Deserialize, Serialize};
 
@@ -109,8 +109,17 @@ pub struct UltrasonicConfig {
     pub field_of_view: f64,
     /// Number of rays sampling the cone.
     pub rays: u32,
-    /// Standard deviation of additive Gaussian range noise, m (0 = exact).
+    /// Constant part of the standard deviation of the additive Gaussian
+    /// range noise, m (0 and `noise_fraction` 0: exact). See
+    /// [`RangeReading`](crate::RangeReading) for the noise model.
     pub noise_std: f64,
+    /// Part of the range-noise standard deviation proportional to the true
+    /// range, 1: the std is `noise_std + noise_fraction * range` (an
+    /// uncompensated speed of sound scales every reading; 0: none).
+    pub noise_fraction: f64,
+    /// Probability that a reading is a missed echo, which reads `+inf`
+    /// (REP-117: nothing in range), in [0, 1] (0: never).
+    pub miss_probability: f64,
 }
 
 /// Two colour sensors.
@@ -135,6 +144,10 @@ pub struct ColourConfig {
     /// Standard deviation of additive Gaussian intensity noise (0 = exact);
     /// the noisy intensity is clipped to [0, 1].
     pub intensity_noise_std: f64,
+    /// Probability that a reading loses its detection and reports nothing
+    /// seen ([`ColourReading::NONE`](crate::ColourReading::NONE): colour
+    /// `a = 0`, intensity 0), in [0, 1] (0: never).
+    pub miss_probability: f64,
 }
 
 /// Random rectangular obstacles.
@@ -155,6 +168,15 @@ pub struct ObstaclesConfig {
     pub wall_margin: f64,
     /// Colour of every generated obstacle.
     pub colour: Rgba,
+    /// Speed of every generated obstacle, m/s (0: static). Its direction is
+    /// drawn uniformly from a stream derived from the scenario seed (see
+    /// [`Scenario::generate`](crate::Scenario::generate)); obstacles bounce
+    /// off the walls, each other and the target's clearance disc (see
+    /// [`motion`](crate::motion)).
+    pub speed: f64,
+    /// Largest yaw rate of a generated obstacle, rad/s: each one's is drawn
+    /// uniformly in [−yaw_rate, yaw_rate] (0: none turns).
+    pub yaw_rate: f64,
 }
 
 /// The target disc (not a physical object: the robot may drive onto it).
@@ -227,6 +249,17 @@ fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
         Err(ConfigError::invalid(
             field,
             format!("must be >= 0, got {}", fmt_f(v)),
+        ))
+    }
+}
+
+fn probability(field: &str, v: f64) -> Result<(), ConfigError> {
+    if (0.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(ConfigError::invalid(
+            field,
+            format!("must be a probability in [0, 1], got {}", fmt_f(v)),
         ))
     }
 }
@@ -363,6 +396,8 @@ impl WorldConfig {
         field_of_view("ultrasonic.field_of_view", u.field_of_view)?;
         in_range_u32("ultrasonic.rays", u.rays, 1, MAX_RAYS)?;
         non_negative("ultrasonic.noise_std", u.noise_std)?;
+        non_negative("ultrasonic.noise_fraction", u.noise_fraction)?;
+        probability("ultrasonic.miss_probability", u.miss_probability)?;
 
         // Colour.
         let c = &self.colour;
@@ -372,6 +407,7 @@ impl WorldConfig {
         field_of_view("colour.field_of_view", c.field_of_view)?;
         in_range_u32("colour.rays", c.rays, 1, MAX_RAYS)?;
         non_negative("colour.intensity_noise_std", c.intensity_noise_std)?;
+        probability("colour.miss_probability", c.miss_probability)?;
 
         // Obstacles.
         let o = &self.obstacles;
@@ -399,6 +435,21 @@ impl WorldConfig {
             ));
         }
         colour("obstacles.colour", &o.colour)?;
+        non_negative("obstacles.speed", o.speed)?;
+        non_negative("obstacles.yaw_rate", o.yaw_rate)?;
+        // No point of an obstacle may move a footprint radius in one step
+        // (a rectangle's farthest point is max_side / sqrt(2) from its centre).
+        let obstacle_step = (o.speed + o.yaw_rate * o.max_side * FRAC_1_SQRT_2) * dt;
+        if !(obstacle_step < r.footprint_radius) {
+            return Err(ConfigError::invalid(
+                "obstacles.speed",
+                format!(
+                    "is too large for physics.dt: with obstacles.yaw_rate ({} rad/s) a point of an obstacle may move {obstacle_step} m in one step, \
+                     which must be < robot.footprint_radius ({} m) so that collisions cannot be skipped; got {} m/s",
+                    o.yaw_rate, r.footprint_radius, o.speed
+                ),
+            ));
+        }
 
         // Target.
         let t = &self.target;

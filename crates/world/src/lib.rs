@@ -39,22 +39,27 @@
 //!   `robot.max_wheel_speed` are scaled down uniformly (both wheels by one
 //!   factor), keeping the path's curvature; NaN/inf commands are refused and
 //!   stop the robot.
-//! - **Episode**: after each step, in this order: footprint touching an
-//!   obstacle or wall → [`Outcome::Collided`]; robot centre within
+//! - **Episode**: after each step (the robot moves, then the obstacles), in
+//!   this order: footprint touching an obstacle or wall →
+//!   [`Outcome::Collided`] (whichever of the two moved into the other); robot centre within
 //!   `episode.target_reached_distance` of the target centre →
 //!   [`Outcome::Reached`]; `episode.timeout` elapsed → [`Outcome::TimedOut`].
 //!   Then the world is frozen (stopped, no time passes).
-//! - **Obstacles**: static rotated rectangles. Collision is an analytic
-//!   disc-rectangle test; the target is a marker (no collision, no echo, no
+//! - **Obstacles**: rotated rectangles, static or moving at constant speed
+//!   and yaw rate and bouncing off the walls, each other and the target's
+//!   clearance disc ([`motion`]). Collision is an analytic disc-rectangle
+//!   test; the target is a fixed marker (no collision, no echo, no
 //!   occlusion).
 //! - **Ultrasonic** ([`RangeReading`]): nearest echo of `ultrasonic.rays`
 //!   rays in the cone, against obstacles (parry2d ray casts) and walls;
 //!   REP-117 `±inf`.
 //! - **Colour** ([`ColourReading`]): the most salient of the target and the
 //!   obstacles in view, occluded by obstacles; walls have no colour.
-//! - **Noise**: optional Gaussian noise from the world's own Xoshiro256++
-//!   (seeded by `noise_seed`), one draw per noisy sensor per
-//!   [`World::sense`], so the stream does not depend on the scene.
+//! - **Noise** ([`noise`]): optional Gaussian noise (ultrasonic: a constant
+//!   part plus one proportional to the range) and missed readings, from the
+//!   world's own Xoshiro256++ (seeded by `noise_seed`); the same draws per
+//!   [`World::sense`] whatever is seen, so the stream does not depend on the
+//!   scene.
 //! - **Scenarios** ([`Scenario::generate`]): random non-overlapping
 //!   obstacles, target and start, bounded attempts; saved and replayed bit
 //!   for bit as JSON.
@@ -66,6 +71,8 @@ pub mod config;
 pub mod error;
 pub mod geometry;
 pub mod kinematics;
+pub mod motion;
+pub mod noise;
 pub mod scenario;
 pub mod sensors;
 mod world;
@@ -77,6 +84,7 @@ pub use config::{
 pub use error::{CommandError, ConfigError, ScenarioError, WorldError};
 pub use geometry::{Pose2, Rgba, wrap_angle};
 pub use kinematics::{DiffDrive, WheelSpeeds};
+pub use motion::ObstacleMotion;
 pub use scenario::{Obstacle, Scenario, ScenarioSet, Target};
 pub use sensors::{ColourReading, LEFT, RIGHT, RangeReading, SensorReadings};
 pub use world::{CommandReport, EpisodeStats, GroundTruth, Outcome, World};

@@ -11,7 +11,12 @@ use crate::config::{WorldConfig, check_colour};
 use crate::error::ScenarioError;
 use crate::geometry::{Body, Bounds, Pose2, Rect, Rgba, wrap_angle};
 
-/// A static rectangular obstacle.
+/// A rectangular obstacle at its start pose, static or moving.
+///
+/// A moving obstacle (non-zero `velocity` or `yaw_rate`) translates and
+/// turns at these rates, bouncing as [`motion`](crate::motion) describes.
+/// The two motion fields are optional in JSON (`#[serde(default)]`):
+/// scenario files written before obstacles could move load as static.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
@@ -23,9 +28,40 @@ pub struct Obstacle {
     pub yaw: f64,
     /// Colour seen by the colour sensors.
     pub colour: Rgba,
+    /// Velocity of the centre in the arena frame, m/s (absent: `[0, 0]`).
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Yaw rate, rad/s, counter-clockwise (absent: 0).
+    #[serde(default)]
+    pub yaw_rate: f64,
 }
 
 impl Obstacle {
+    /// A static obstacle.
+    pub fn fixed(center: [f64; 2], half_extents: [f64; 2], yaw: f64, colour: Rgba) -> Self {
+        Obstacle {
+            center,
+            half_extents,
+            yaw,
+            colour,
+            velocity: [0.0, 0.0],
+            yaw_rate: 0.0,
+        }
+    }
+
+    /// Whether the obstacle moves (a non-zero velocity or yaw rate).
+    pub fn is_moving(&self) -> bool {
+        self.velocity != [0.0, 0.0] || self.yaw_rate != 0.0
+    }
+
+    /// The largest distance any point of the obstacle moves in `dt` s
+    /// (speed plus yaw rate times the half diagonal), m.
+    pub fn max_step(&self, dt: f64) -> f64 {
+        let speed = self.velocity[0].hypot(self.velocity[1]);
+        let half_diagonal = self.half_extents[0].hypot(self.half_extents[1]);
+        (speed + self.yaw_rate.abs() * half_diagonal) * dt
+    }
+
     /// The obstacle's rectangle, frame precomputed.
     pub(crate) fn rect(&self) -> Rect {
         Rect::new(self.center, self.half_extents, self.yaw)
@@ -92,7 +128,30 @@ fn to_pretty_json<T: Serialize>(v: &T) -> String {
     serde_json::to_string_pretty(v).unwrap_or_default()
 }
 
+/// Step 4 of [`Scenario::generate`]: each obstacle's velocity and yaw rate.
+fn draw_motion(cfg: &WorldConfig, seed: u64, obstacles: &mut [Obstacle]) {
+    let oc = &cfg.obstacles;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    rng.jump();
+    for o in obstacles {
+        let direction = uniform(&mut rng, -PI, PI);
+        let yaw_rate = uniform(&mut rng, -oc.yaw_rate, oc.yaw_rate);
+        if oc.speed > 0.0 {
+            let (s, c) = direction.sin_cos();
+            o.velocity = [oc.speed * c, oc.speed * s];
+        }
+        if oc.yaw_rate > 0.0 {
+            o.yaw_rate = yaw_rate;
+        }
+    }
+}
+
 impl Scenario {
+    /// Whether any obstacle moves.
+    pub fn has_moving_obstacles(&self) -> bool {
+        self.obstacles.iter().any(Obstacle::is_moving)
+    }
+
     /// Draws a scenario from `seed` (Xoshiro256++ seeded with `seed_from_u64`):
     ///
     /// 1. `obstacles.count` rectangles, sides uniform in
@@ -105,7 +164,15 @@ impl Scenario {
     /// 3. the start pose, position uniform such that the footprint is at least
     ///    `episode.start_clearance` from every wall and obstacle and the centre
     ///    at least `episode.min_start_target_distance` from the target's;
-    ///    heading uniform in (−π, π].
+    ///    heading uniform in (−π, π];
+    /// 4. only if `obstacles.speed` or `obstacles.yaw_rate` is non-zero,
+    ///    each obstacle's motion, from a second stream (the same generator
+    ///    after one Xoshiro256++ `jump()`, 2^128 draws ahead, so it never
+    ///    meets the first): a direction uniform in [−π, π) and a yaw rate
+    ///    uniform in [−yaw_rate, yaw_rate], both drawn for every obstacle
+    ///    (velocity `speed · (cos, sin)` of the direction). Steps 1–3 draw
+    ///    the same numbers whatever the motion settings, so a moving
+    ///    scenario has the static one's layout.
     ///
     /// Each object gets `episode.placement_attempts` tries; when they run out
     /// the result is [`ScenarioError::CannotPlace`] naming the object.
@@ -146,12 +213,7 @@ impl Scenario {
                 }
                 if rects.iter().all(|r| r.gap_at_least(&rect, oc.min_gap)) {
                     rects.push(rect);
-                    obstacles.push(Obstacle {
-                        center: [cx, cy],
-                        half_extents: [hx, hy],
-                        yaw,
-                        colour: oc.colour,
-                    });
+                    obstacles.push(Obstacle::fixed([cx, cy], [hx, hy], yaw, oc.colour));
                     placed = true;
                     break;
                 }
@@ -218,6 +280,10 @@ impl Scenario {
             });
         };
 
+        if oc.speed > 0.0 || oc.yaw_rate > 0.0 {
+            draw_motion(cfg, seed, &mut obstacles);
+        }
+
         Ok(Scenario {
             seed: Some(seed),
             obstacles,
@@ -231,6 +297,12 @@ impl Scenario {
     /// sizes inside the arena, colours valid, the target disc inside the arena
     /// and not touching any obstacle, the start footprint touching nothing,
     /// and the start not already within `episode.target_reached_distance`.
+    ///
+    /// A moving obstacle must also be finite in its motion, move less than
+    /// `robot.footprint_radius` per physics step, start outside the target's
+    /// clearance disc (`target.radius + target.clearance` from its centre,
+    /// with this scenario's radius) and touch no other obstacle: the
+    /// invariants [`motion`](crate::motion) keeps.
     ///
     /// It does not re-check the generator's statistics (count, side range,
     /// gaps and clearances), so hand-built test scenes are accepted.
@@ -269,6 +341,31 @@ impl Scenario {
             }
             check_colour(&format!("{p}.colour"), &o.colour)
                 .map_err(|(f, m)| ScenarioError::invalid(f, m))?;
+            for (k, v) in o.velocity.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(ScenarioError::invalid(
+                        format!("{p}.velocity[{k}]"),
+                        format!("must be finite, got {v}"),
+                    ));
+                }
+            }
+            if !o.yaw_rate.is_finite() {
+                return Err(ScenarioError::invalid(
+                    format!("{p}.yaw_rate"),
+                    format!("must be finite, got {}", o.yaw_rate),
+                ));
+            }
+            let step = o.max_step(cfg.physics.dt);
+            if !(step < cfg.robot.footprint_radius) {
+                return Err(ScenarioError::invalid(
+                    format!("{p}.velocity"),
+                    format!(
+                        "with yaw_rate {} rad/s moves a point of the obstacle {step} m in one physics step, \
+                         which must be < robot.footprint_radius ({} m); got {:?} m/s",
+                        o.yaw_rate, cfg.robot.footprint_radius, o.velocity
+                    ),
+                ));
+            }
             let r = o.rect();
             if !r.inside(&b, 0.0) {
                 return Err(ScenarioError::invalid(
@@ -310,8 +407,26 @@ impl Scenario {
                 ),
             ));
         }
-        for (i, r) in rects.iter().enumerate() {
+        let keep_out = t.radius + cfg.target.clearance;
+        for (i, (r, o)) in rects.iter().zip(&self.obstacles).enumerate() {
             let d = r.signed_distance(tx, ty);
+            if o.is_moving() && !(d >= keep_out) {
+                return Err(ScenarioError::invalid(
+                    format!("{path}.obstacles[{i}]"),
+                    format!(
+                        "moves, so it must start outside the target's clearance disc (target.radius + target.clearance = {keep_out} m from {p}'s centre), got {d} m"
+                    ),
+                ));
+            }
+            if o.is_moving()
+                && let Some(j) =
+                    (0..rects.len()).find(|&j| j != i && !r.gap_at_least(&rects[j], 0.0))
+            {
+                return Err(ScenarioError::invalid(
+                    format!("{path}.obstacles[{i}]"),
+                    format!("moves, so it must not start touching {path}.obstacles[{j}]"),
+                ));
+            }
             if !(d > t.radius) {
                 return Err(ScenarioError::invalid(
                     p,

@@ -4,15 +4,16 @@
 use std::f64::consts::{PI, TAU};
 use std::fmt;
 
-use rand::{Rng, SeedableRng};
-use rand_distr::StandardNormal;
+use rand::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use serde::{Deserialize, Serialize};
 
 use crate::config::WorldConfig;
 use crate::error::{CommandError, ConfigError, WorldError};
-use crate::geometry::{Body, Bounds, Pose2, Rgba, wrap_angle};
+use crate::geometry::{Bounds, Pose2, Rgba, wrap_angle};
 use crate::kinematics::{DiffDrive, WheelSpeeds, arc_step};
+use crate::motion::ObstacleMotion;
+use crate::noise::Noise;
 use crate::scenario::Scenario;
 use crate::sensors::{
     ColourReading, LEFT, LocalView, RIGHT, RangeReading, RayLayout, RobotAt, SensorGeom,
@@ -100,7 +101,8 @@ const RESYNC_STEPS: u64 = 1024;
 /// [`World::sense`].
 ///
 /// Each [`step`](World::step) advances `physics.dt` on the exact arc of the
-/// current wheel speeds (see [`kinematics`](crate::kinematics)), then tests,
+/// current wheel speeds (see [`kinematics`](crate::kinematics)), moves the
+/// moving obstacles (see [`motion`](crate::motion)), then tests,
 /// in this order: contact of the footprint with an obstacle or wall
 /// ([`Outcome::Collided`], touching counts), target reached
 /// ([`Outcome::Reached`]), timeout ([`Outcome::TimedOut`]). Once an outcome is
@@ -112,7 +114,7 @@ pub struct World {
     scenario: Scenario,
     drive: DiffDrive,
     bounds: Bounds,
-    bodies: Vec<Body>,
+    motion: ObstacleMotion,
     footprint: f64,
     footprint2: f64,
     target: [f64; 2],
@@ -126,8 +128,7 @@ pub struct World {
     us_min: f64,
     us_max: f64,
     us_fov: f32,
-    us_noise: f64,
-    colour_noise: f64,
+    noise: Noise,
     scratch: Vec<LocalView>,
     rng: Xoshiro256PlusPlus,
 
@@ -171,7 +172,7 @@ impl World {
         let mut w = World {
             drive: DiffDrive::of(&cfg.robot),
             bounds: Bounds::from(&cfg.arena),
-            bodies: Vec::new(),
+            motion: ObstacleMotion::empty(cfg),
             footprint: fr,
             footprint2: fr * fr,
             target: [0.0; 2],
@@ -215,8 +216,7 @@ impl World {
             us_min: u.min_range,
             us_max: u.max_range,
             us_fov: u.field_of_view as f32,
-            us_noise: u.noise_std,
-            colour_noise: co.intensity_noise_std,
+            noise: Noise::of(cfg),
             scratch: Vec::new(),
             rng: Xoshiro256PlusPlus::seed_from_u64(noise_seed),
             x: 0.0,
@@ -254,12 +254,9 @@ impl World {
     }
 
     fn load(&mut self, scenario: Scenario, noise_seed: u64) {
-        let fr = self.footprint;
-        self.bodies.clear();
-        self.bodies
-            .extend(scenario.obstacles.iter().map(|o| o.body(fr)));
+        self.motion.load(&scenario);
         self.scratch.clear();
-        self.scratch.reserve(self.bodies.len());
+        self.scratch.reserve(self.motion.bodies.len());
         self.target = scenario.target.position;
         self.target_colour = scenario.target.colour;
         self.rng = Xoshiro256PlusPlus::seed_from_u64(noise_seed);
@@ -392,21 +389,29 @@ impl World {
             self.c = c;
             self.s = s;
         }
-        // Only translation can change contact or reaching (the start is
-        // clear and not reached).
-        if self.translating {
+        // Only motion can change contact or reaching (the start is clear
+        // and not reached): the robot's translation, or moving obstacles
+        // (which move after the robot, each point at most `max_step`).
+        let moved = if self.motion.is_moving() {
+            self.motion.step();
+            self.safe_room -= self.step_len + self.motion.max_step();
+            true
+        } else if self.translating {
             self.safe_room -= self.step_len;
-            if self.safe_room <= 0.0 {
-                if self.in_contact() {
-                    return self.end(Outcome::Collided);
-                }
-                let dx = self.x - self.target[0];
-                let dy = self.y - self.target[1];
-                if dx * dx + dy * dy <= self.reached2 {
-                    return self.end(Outcome::Reached);
-                }
-                self.safe_room = self.room_to_event();
+            true
+        } else {
+            false
+        };
+        if moved && self.safe_room <= 0.0 {
+            if self.in_contact() {
+                return self.end(Outcome::Collided);
             }
+            let dx = self.x - self.target[0];
+            let dy = self.y - self.target[1];
+            if dx * dx + dy * dy <= self.reached2 {
+                return self.end(Outcome::Reached);
+            }
+            self.safe_room = self.room_to_event();
         }
         if self.steps >= self.timeout_steps {
             return self.end(Outcome::TimedOut);
@@ -436,7 +441,7 @@ impl World {
         if self.bounds.wall_distance(x, y) <= r {
             return true;
         }
-        self.bodies.iter().any(|b| {
+        self.motion.bodies.iter().any(|b| {
             b.rect
                 .touches_disc(x, y, r, self.footprint2, b.contact_reach2)
         })
@@ -462,36 +467,14 @@ impl World {
         SensorReadings { ultrasonic, colour }
     }
 
-    fn noise(&mut self, std: f64) -> f64 {
-        if std > 0.0 {
-            let n: f64 = self.rng.sample(StandardNormal);
-            std * n
-        } else {
-            0.0
-        }
-    }
-
     fn range_reading(&mut self, k: usize) -> RangeReading {
         let echo = nearest_echo(
             &self.ultrasonic[k],
             &self.bounds,
-            &self.bodies,
+            &self.motion.bodies,
             &self.robot_at(),
         );
-        let noise = self.noise(self.us_noise);
-        let range = match echo {
-            None => f64::INFINITY,
-            Some(d) => {
-                let d = d + noise;
-                if d < self.us_min {
-                    f64::NEG_INFINITY
-                } else if d >= self.us_max {
-                    f64::INFINITY
-                } else {
-                    d
-                }
-            }
-        };
+        let range = self.noise.range(&mut self.rng, echo);
         RangeReading {
             range: range as f32,
             min_range: self.us_min as f32,
@@ -504,19 +487,12 @@ impl World {
         let (robot, target) = (self.robot_at(), self.target_at());
         let seen = most_salient(
             &self.colour[k],
-            &self.bodies,
+            &self.motion.bodies,
             &target,
             &mut self.scratch,
             &robot,
         );
-        let noise = self.noise(self.colour_noise);
-        match seen {
-            None => ColourReading::NONE,
-            Some((colour, sal)) => ColourReading {
-                colour,
-                intensity: (sal + noise).clamp(0.0, 1.0) as f32,
-            },
-        }
+        self.noise.colour(&mut self.rng, seen)
     }
 
     /// Whether either colour sensor reports the target now (its most
@@ -528,7 +504,7 @@ impl World {
             matches!(
                 most_salient(
                     &self.colour[k],
-                    &self.bodies,
+                    &self.motion.bodies,
                     &target,
                     &mut self.scratch,
                     &robot,
@@ -607,6 +583,7 @@ impl World {
     fn clearance(&self) -> f64 {
         let walls = self.bounds.wall_distance(self.x, self.y);
         let nearest = self
+            .motion
             .bodies
             .iter()
             .map(|b| b.rect.signed_distance(self.x, self.y))
@@ -625,7 +602,18 @@ impl World {
         }
     }
 
-    /// The scenario of this episode.
+    /// Each obstacle's pose now (centre, yaw), in scenario order; moving
+    /// obstacles move every step. Allocates nothing.
+    pub fn obstacle_poses(&self) -> impl ExactSizeIterator<Item = Pose2> + '_ {
+        self.motion.poses()
+    }
+
+    /// The obstacles as they move (poses, velocities, yaw rates).
+    pub fn obstacles(&self) -> &ObstacleMotion {
+        &self.motion
+    }
+
+    /// The scenario of this episode (obstacles at their start poses).
     pub fn scenario(&self) -> &Scenario {
         &self.scenario
     }

@@ -239,3 +239,61 @@ fn invalid_values_name_their_field() {
         assert!(e.to_string().starts_with(field), "{e}");
     }
 }
+
+#[test]
+fn invalid_motion_and_noise_values_name_their_parameter() {
+    type Mutation = Box<dyn Fn(&mut WorldConfig)>;
+    let cases: Vec<(&str, Mutation)> = vec![
+        ("obstacles.speed", Box::new(|c| c.obstacles.speed = -0.1)),
+        (
+            "obstacles.speed",
+            Box::new(|c| c.obstacles.speed = f64::NAN),
+        ),
+        // One step would carry an obstacle past a footprint radius.
+        ("obstacles.speed", Box::new(|c| c.obstacles.speed = 200.0)),
+        (
+            "obstacles.yaw_rate",
+            Box::new(|c| c.obstacles.yaw_rate = f64::NAN),
+        ),
+        (
+            "obstacles.yaw_rate",
+            Box::new(|c| c.obstacles.yaw_rate = -1.0),
+        ),
+        (
+            "ultrasonic.noise_fraction",
+            Box::new(|c| c.ultrasonic.noise_fraction = f64::NAN),
+        ),
+        (
+            "ultrasonic.noise_fraction",
+            Box::new(|c| c.ultrasonic.noise_fraction = -0.01),
+        ),
+        (
+            "ultrasonic.miss_probability",
+            Box::new(|c| c.ultrasonic.miss_probability = 1.5),
+        ),
+        (
+            "ultrasonic.miss_probability",
+            Box::new(|c| c.ultrasonic.miss_probability = -0.1),
+        ),
+        (
+            "colour.miss_probability",
+            Box::new(|c| c.colour.miss_probability = f64::NAN),
+        ),
+        (
+            "colour.miss_probability",
+            Box::new(|c| c.colour.miss_probability = 1.0 + 1e-9),
+        ),
+    ];
+    for (field, mutate) in cases {
+        let e = refused(|c| mutate(c));
+        assert_eq!(e.field(), field, "{e}");
+        assert!(e.to_string().starts_with(field), "{e}");
+    }
+    // The bounds themselves are accepted.
+    let mut cfg = shipped_config();
+    cfg.ultrasonic.miss_probability = 1.0;
+    cfg.colour.miss_probability = 0.0;
+    cfg.obstacles.speed = 0.5;
+    cfg.obstacles.yaw_rate = 2.0;
+    cfg.validate().unwrap();
+}

@@ -386,9 +386,23 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "world.ultrasonic.noise_std",
         T::Double,
         "m",
-        "Std of the additive Gaussian range noise (0: exact)",
+        "Constant part of the std of the additive Gaussian range noise: std = noise_std + noise_fraction × range (both 0: exact)",
     )
     .constraints(">= 0"),
+    D::new(
+        "world.ultrasonic.noise_fraction",
+        T::Double,
+        "1",
+        "Part of the range-noise std proportional to the true range (an uncompensated speed of sound; 0: none)",
+    )
+    .constraints(">= 0"),
+    D::new(
+        "world.ultrasonic.miss_probability",
+        T::Double,
+        "1",
+        "Probability that a reading is a missed echo, which reads +inf (REP-117)",
+    )
+    .range(0.0, 1.0),
     // --- World: colour sensors ---------------------------------------------
     COLOUR_LEFT[0],
     COLOUR_LEFT[1],
@@ -425,6 +439,13 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "Std of the additive Gaussian intensity noise (0: exact; the intensity is clipped to [0, 1])",
     )
     .constraints(">= 0"),
+    D::new(
+        "world.colour.miss_probability",
+        T::Double,
+        "1",
+        "Probability that a reading loses its detection and reports nothing seen (intensity 0)",
+    )
+    .range(0.0, 1.0),
     // --- World: obstacles --------------------------------------------------
     D::new(
         "world.obstacles.count",
@@ -473,6 +494,22 @@ pub(crate) static DECLARATIONS: &[D] = &[
     OBSTACLE_COLOUR[1],
     OBSTACLE_COLOUR[2],
     OBSTACLE_COLOUR[3],
+    D::new(
+        "world.obstacles.speed",
+        T::Double,
+        "m/s",
+        "Speed of every obstacle, in a direction drawn from the scenario seed; obstacles bounce off the walls, each other and the target's clearance disc (0: static)",
+    )
+    .constraints(
+        ">= 0; (speed + yaw_rate × max_side / sqrt(2)) × world.physics.dt < world.robot.footprint_radius",
+    ),
+    D::new(
+        "world.obstacles.yaw_rate",
+        T::Double,
+        "rad/s",
+        "Largest obstacle yaw rate: each obstacle's is drawn uniformly in [-yaw_rate, yaw_rate] from the scenario seed (0: none turns)",
+    )
+    .constraints(">= 0"),
     // --- World: target -----------------------------------------------------
     D::new(
         "world.target.radius",

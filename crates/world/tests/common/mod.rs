@@ -34,12 +34,7 @@ pub fn target_colour(cfg: &WorldConfig) -> Rgba {
 
 /// An obstacle of the configured colour.
 pub fn obstacle(cfg: &WorldConfig, center: [f64; 2], half_extents: [f64; 2], yaw: f64) -> Obstacle {
-    Obstacle {
-        center,
-        half_extents,
-        yaw,
-        colour: cfg.obstacles.colour,
-    }
+    Obstacle::fixed(center, half_extents, yaw, cfg.obstacles.colour)
 }
 
 /// A hand-built scenario with the configured target radius and colours.
