@@ -22,6 +22,7 @@ simulator:
       depth: 5                      # count, history kept per topic
     publish_clock: true             # bool, publish /clock (simulated time)
     noise_seed: 7                   # seed of the sensor noise generators
+    noise_preset: none              # sensor noise preset (config/noise/NAME.yaml) laid over the robot profile: none, hcsr04, harsh
     faults:                         # fault injection for robustness experiments (all off by default)
       sensor_drop: 0.0              # 1, probability that each sensor message of a frame is not published
       sensor_delay: 0               # control periods, age of the published readings (sensing latency)
@@ -79,7 +80,8 @@ simulator:
         max_range: 4.0              # m, nothing nearer reads +inf (REP-117)
         field_of_view: 0.5236       # rad, full cone angle (30 deg: HC-SR04's ~15 deg half-angle)
         rays: 5                     # count, rays sampling the cone, edges included
-        # Noise (all 0: exact, today's results).
+        # Noise (all 0: exact, today's results); config/noise/*.yaml holds
+        # presets, selected with noise_preset above.
         noise_std: 0.0              # m, constant part of the std of the additive Gaussian range noise
         noise_fraction: 0.0         # 1, part of the range-noise std proportional to the range (std = noise_std + noise_fraction * range)
         miss_probability: 0.0       # 1, probability that a reading is a missed echo (reads +inf, REP-117)

@@ -7,8 +7,9 @@
 //! |---|---|
 //! | [`file`] | the ROS 2 parameter-file format: node sections, wildcards, dotted keys, `name:=value` overrides, typed deserialisation |
 //! | [`load`] | the one layered loader: shipped defaults, then files, then overrides ([`NodeParams`]) |
-//! | [`shipped`] | the shipped `config/*.yaml` and `config/robots/*.yaml`, compiled in |
+//! | [`shipped`] | the shipped `config/*.yaml`, `config/robots/*.yaml` and `config/noise/*.yaml`, compiled in |
 //! | [`robot`] | robot profiles: the `robot` parameter and where its file is layered |
+//! | [`noise`] | sensor noise presets: the simulator's `noise_preset` parameter, layered over the profile |
 //! | [`decl`] | parameter declarations: name, type, unit, description, range, dynamic |
 //! | [`live`] | a running node's parameters: typed leaves, and the rules for changing them |
 //! | [`brain`], [`simulator`], [`reward`], [`launcher`] | each node's parameter types, embedding the pure libraries' configs |
@@ -25,6 +26,7 @@ pub mod file;
 pub mod launcher;
 pub mod live;
 pub mod load;
+pub mod noise;
 pub mod qos;
 pub mod reward;
 pub mod robot;

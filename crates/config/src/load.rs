@@ -47,17 +47,22 @@ pub fn read_files(paths: &[String]) -> Result<Vec<ParamFile>, ConfigError> {
 
 /// The merged tree of node `namespace`/`name`: shipped defaults, then the
 /// robot profile the result selects (its `robot` parameter, see
-/// [`crate::robot`]), then `files` in order, then `overrides` in order.
-/// Every file must hold a section for the node.
+/// [`crate::robot`]), then the sensor noise preset it selects (the
+/// simulator's `noise_preset`, see [`crate::noise`]), then `files` in
+/// order, then `overrides` in order. Every file must hold a section for
+/// the node.
 pub fn tree<N: NodeParams>(
     namespace: &str,
     name: &str,
     files: &[ParamFile],
     overrides: &[String],
 ) -> Result<Params, ConfigError> {
-    let layer = |profile: Option<Params>| -> Result<Params, ConfigError> {
+    let layer = |profile: Option<Params>, preset: Option<Params>| -> Result<Params, ConfigError> {
         let mut params = shipped::<N>()?;
         if let Some(p) = profile {
+            params.merge(p);
+        }
+        if let Some(p) = preset {
             params.merge(p);
         }
         for f in files {
@@ -72,9 +77,19 @@ pub fn tree<N: NodeParams>(
     // under them: so merge once without it to learn the name, then again
     // with it. The second merge selects the same name (the user's layers
     // come last and a profile names itself), which the test below pins.
-    let robot = crate::robot::selected(&layer(None)?)?;
-    let params = layer(crate::robot::section(&robot, N::NODE)?)?;
+    // The noise preset is chosen the same way.
+    let user = layer(None, None)?;
+    let robot = crate::robot::selected(&user)?;
+    let preset = match crate::noise::selected(&user)? {
+        Some(name) => crate::noise::section(&name, N::NODE)?,
+        None => None,
+    };
+    let params = layer(crate::robot::section(&robot, N::NODE)?, preset)?;
     debug_assert_eq!(crate::robot::selected(&params).ok(), Some(robot));
+    debug_assert_eq!(
+        crate::noise::selected(&params).ok(),
+        crate::noise::selected(&user).ok()
+    );
     Ok(params)
 }
 

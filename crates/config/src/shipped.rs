@@ -13,6 +13,15 @@ pub const SCAN_TO_RANGE: &str = include_str!("../../../config/scan_to_range.yaml
 /// `config/experiment.yaml`.
 pub const EXPERIMENT: &str = include_str!("../../../config/experiment.yaml");
 
+/// The sensor noise presets of `config/noise/`, by name (the value of the
+/// simulator's `noise_preset` parameter), the default first; see
+/// [`crate::noise`].
+pub const NOISE_PRESETS: [(&str, &str); 3] = [
+    ("none", include_str!("../../../config/noise/none.yaml")),
+    ("hcsr04", include_str!("../../../config/noise/hcsr04.yaml")),
+    ("harsh", include_str!("../../../config/noise/harsh.yaml")),
+];
+
 /// The robot profiles of `config/robots/`, by name (the value of the
 /// `robot` parameter), the default first. Compiled in so that a node run
 /// from any directory finds them; see [`crate::robot`].

@@ -118,6 +118,9 @@ pub struct SimulatorParams {
     pub episodes: EpisodeParams,
     /// Seed of the sensor noise.
     pub noise_seed: u64,
+    /// The sensor noise preset (`config/noise/NAME.yaml`) laid over the
+    /// robot profile and under the user's parameters (see [`crate::noise`]).
+    pub noise_preset: String,
     /// Faults injected into the published sensor stream (robustness tests).
     pub faults: FaultConfig,
     /// The ground-truth reward rule.
@@ -137,6 +140,7 @@ impl NodeParams for SimulatorParams {
 
     fn validate(&self) -> Result<(), ConfigError> {
         crate::robot::check(&self.robot)?;
+        crate::noise::check(&self.noise_preset)?;
         positive("realtime_factor", self.realtime_factor)?;
         positive("control_period", self.control_period)?;
         positive("watchdog_timeout", self.watchdog_timeout)?;

@@ -173,6 +173,13 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "Publish the simulated time on /clock",
     ),
     D::new("noise_seed", T::Integer, "", "Seed of the sensor noise"),
+    D::new(
+        "noise_preset",
+        T::String,
+        "",
+        "Sensor noise preset laid over the robot profile and under --params-file and -p (config/noise/NAME.yaml: the world's ultrasonic and colour noise parameters)",
+    )
+    .constraints("one of: none, hcsr04, harsh"),
     // --- Faults ------------------------------------------------------------
     D::new(
         "faults.sensor_drop",
