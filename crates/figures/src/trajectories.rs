@@ -1,12 +1,18 @@
 //! Trajectory panels (paper Figures 6A, 7A): each chosen episode's arena,
 //! obstacles, target, start pose and path, its outcome in the title.
+//!
+//! Moving obstacles are drawn at their start pose faded, their centre's
+//! path as a line and at their end pose solid. Their motion does not depend
+//! on the robot (it only ends with the episode), so it is replayed from the
+//! regenerated scenario for the episode's duration
+//! ([`ObstacleMotion`]) rather than recorded.
 
 use std::f64::consts::TAU;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use snn_nav_experiment::{EpisodeRecord, PhaseResult};
-use snn_nav_world::{Outcome, Scenario, WorldConfig};
+use snn_nav_world::{ObstacleMotion, Outcome, Pose2, Scenario, WorldConfig};
 
 use crate::render::{DrawResult, Plot};
 use crate::style::{LegendItem, Swatch, font, legend_row, num, rgba, title};
@@ -30,10 +36,15 @@ const PATH: RGBColor = RGBColor(0x20, 0x20, 0x20);
 const START: RGBColor = RGBColor(0x2c, 0xa0, 0x2c);
 const END: RGBColor = RGBColor(0xff, 0x7f, 0x0e);
 
+/// Simulated seconds between the points of a replayed obstacle path.
+const OBSTACLE_PATH_PERIOD: f64 = 0.05;
+
 struct Panel<'a> {
     ep: &'a EpisodeRecord,
     /// The regenerated scenario, or why there is none.
     scenario: Result<Scenario, &'static str>,
+    /// Each obstacle's poses over the episode (empty when none moves).
+    obstacle_paths: Vec<Vec<Pose2>>,
 }
 
 pub(crate) struct Trajectories<'a> {
@@ -139,9 +150,15 @@ pub(crate) fn build<'a>(
         .copied()
         .map(|i| {
             let ep = pool[i];
+            let scenario = regenerate(ep, world);
+            let obstacle_paths = match &scenario {
+                Ok(s) if s.has_moving_obstacles() => replay(world, s, ep.duration),
+                _ => Vec::new(),
+            };
             Panel {
                 ep,
-                scenario: regenerate(ep, world),
+                scenario,
+                obstacle_paths,
             }
         })
         .collect();
@@ -175,6 +192,37 @@ fn regenerate(ep: &EpisodeRecord, world: &WorldConfig) -> Result<Scenario, &'sta
         return Err("scenario does not match the world config");
     }
     Ok(s)
+}
+
+/// Each obstacle's poses from the start for `duration` s of simulated time,
+/// every [`OBSTACLE_PATH_PERIOD`] and at the end (empty if it cannot be
+/// replayed).
+fn replay(world: &WorldConfig, s: &Scenario, duration: f64) -> Vec<Vec<Pose2>> {
+    let Ok(mut m) = ObstacleMotion::new(world, s) else {
+        return Vec::new();
+    };
+    let dt = world.physics.dt;
+    let steps = (duration / dt).round().max(0.0) as u64;
+    let every = ((OBSTACLE_PATH_PERIOD / dt).round() as u64).max(1);
+    let mut paths: Vec<Vec<Pose2>> = m.poses().map(|p| vec![p]).collect();
+    for i in 1..=steps {
+        m.step();
+        if i % every == 0 || i == steps {
+            for (path, p) in paths.iter_mut().zip(m.poses()) {
+                path.push(p);
+            }
+        }
+    }
+    paths
+}
+
+/// The corners of a rectangle of half extents `[ex, ey]` at `pose`.
+fn rectangle(pose: &Pose2, [ex, ey]: [f64; 2]) -> Vec<(f64, f64)> {
+    let (sn, c) = pose.theta.sin_cos();
+    [(-ex, -ey), (ex, -ey), (ex, ey), (-ex, ey)]
+        .iter()
+        .map(|&(a, b)| (pose.x + c * a - sn * b, pose.y + sn * a + c * b))
+        .collect()
 }
 
 /// A circle of radius `r` around `(x, y)` as a polygon in world units.
@@ -214,16 +262,21 @@ impl Plot for Trajectories<'_> {
         let _ = w;
         let obstacle = rgba(&self.world.obstacles.colour);
         let target = rgba(&self.world.target.colour);
-        legend_row(
-            &foot,
-            &[
-                LegendItem::new("obstacle", obstacle, Swatch::Square),
-                LegendItem::new("target", target, Swatch::Disc),
-                LegendItem::new("start pose", START, Swatch::Pose),
-                LegendItem::new("path", PATH, Swatch::Line),
-                LegendItem::new("final pose", END, Swatch::Pose),
-            ],
-        )
+        let mut items = vec![
+            LegendItem::new("obstacle", obstacle, Swatch::Square),
+            LegendItem::new("target", target, Swatch::Disc),
+            LegendItem::new("start pose", START, Swatch::Pose),
+            LegendItem::new("path", PATH, Swatch::Line),
+            LegendItem::new("final pose", END, Swatch::Pose),
+        ];
+        if self.panels.iter().any(|p| !p.obstacle_paths.is_empty()) {
+            items.insert(
+                1,
+                LegendItem::new("obstacle start", obstacle.mix(0.25), Swatch::Square),
+            );
+            items.insert(2, LegendItem::new("obstacle path", obstacle, Swatch::Line));
+        }
+        legend_row(&foot, &items)
     }
 }
 
@@ -285,13 +338,25 @@ impl Trajectories<'_> {
         )))?;
         let r = self.world.robot.footprint_radius;
         if let Ok(s) = &p.scenario {
-            for o in &s.obstacles {
-                let (c, sn) = (o.yaw.cos(), o.yaw.sin());
-                let [ex, ey] = o.half_extents;
-                let corners: Vec<(f64, f64)> = [(-ex, -ey), (ex, -ey), (ex, ey), (-ex, ey)]
-                    .iter()
-                    .map(|&(a, b)| (o.center[0] + c * a - sn * b, o.center[1] + sn * a + c * b))
-                    .collect();
+            for (i, o) in s.obstacles.iter().enumerate() {
+                let start = Pose2::new(o.center[0], o.center[1], o.yaw);
+                let path = p.obstacle_paths.get(i).filter(|_| o.is_moving());
+                let at = match path {
+                    // Moving: the start faded, the centre's path, the end solid.
+                    Some(path) => {
+                        chart.draw_series(std::iter::once(Polygon::new(
+                            rectangle(&start, o.half_extents),
+                            rgba(&o.colour).mix(0.25).filled(),
+                        )))?;
+                        chart.draw_series(std::iter::once(PathElement::new(
+                            path.iter().map(|q| (q.x, q.y)).collect::<Vec<_>>(),
+                            rgba(&o.colour).stroke_width(2),
+                        )))?;
+                        path.last().copied().unwrap_or(start)
+                    }
+                    None => start,
+                };
+                let corners = rectangle(&at, o.half_extents);
                 chart.draw_series(std::iter::once(Polygon::new(
                     corners.clone(),
                     rgba(&o.colour).filled(),
