@@ -204,6 +204,27 @@ pub struct LaserScan {
 }
 ros_message!(LaserScan, "sensor_msgs", "LaserScan");
 
+/// `sensor_msgs/msg/Image`: an uncompressed image, row-major from the
+/// top-left pixel (the brain's live spike raster, `mono8`).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]
+pub struct Image {
+    /// Acquisition time; frame of the camera (empty: not spatial).
+    pub header: Header,
+    /// Rows.
+    pub height: u32,
+    /// Columns.
+    pub width: u32,
+    /// Pixel layout (`mono8`, `rgb8`, ...).
+    pub encoding: String,
+    /// Byte order of multi-byte pixels (0: little endian).
+    pub is_bigendian: u8,
+    /// Row length in bytes.
+    pub step: u32,
+    /// `height * step` bytes.
+    pub data: Vec<u8>,
+}
+ros_message!(Image, "sensor_msgs", "Image");
+
 /// `sensor_msgs/msg/CompressedImage`: an encoded image (used inside
 /// `visualization_msgs/Marker` as its texture).
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq, Default)]

@@ -88,6 +88,7 @@ pub fn all_types() -> Vec<TypeInfo> {
         TypeInfo::of::<nav_msgs::Odometry>(),
         TypeInfo::of::<sensor_msgs::Range>(),
         TypeInfo::of::<sensor_msgs::LaserScan>(),
+        TypeInfo::of::<sensor_msgs::Image>(),
         TypeInfo::of::<sensor_msgs::CompressedImage>(),
         TypeInfo::of::<visualization_msgs::UVCoordinate>(),
         TypeInfo::of::<visualization_msgs::MeshFile>(),

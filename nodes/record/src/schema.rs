@@ -77,6 +77,7 @@ const DEFINITIONS: &[Definition] = definitions![
         "CompressedImage",
         "ros2/sensor_msgs/msg/CompressedImage.msg"
     ),
+    ("sensor_msgs", "Image", "ros2/sensor_msgs/msg/Image.msg"),
     ("sensor_msgs", "Range", "ros2/sensor_msgs/msg/Range.msg"),
     ("std_msgs", "ColorRGBA", "ros2/std_msgs/msg/ColorRGBA.msg"),
     ("std_msgs", "Float32", "ros2/std_msgs/msg/Float32.msg"),
