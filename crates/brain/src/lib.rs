@@ -37,6 +37,7 @@
 pub mod config;
 pub mod hold;
 pub mod record;
+pub mod spike_image;
 pub mod state;
 pub mod trained;
 
