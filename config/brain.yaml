@@ -14,6 +14,7 @@ brain:
     require_reward: true            # bool, lockstep: wait for the reward of each frame too
     lockstep_grace: 0.1             # s (wall), lockstep: a frame missing sensor messages this long is completed from held readings (encoding.hold_periods)
     state_file: ""                  # path: load at start if it exists, save on shutdown ("": neither)
+    spike_raster_period: 0.0        # s (simulated), window of each ~/spike_raster image (sensor_msgs/Image, a row per neuron, a column per period; 0: not published; snn-nav run --record/--live: 1 s)
     record: ""                      # path of an MCAP file recording what this node publishes ("": none; snn-nav run has --record)
     checkpoint:
       dir: ""                       # directory of periodic checkpoints ("": none)

@@ -64,6 +64,9 @@ def main():
                 elif schema.name == "tf2_msgs/msg/TFMessage" and t["count"] == 1:
                     tf = decoded.transforms[0]
                     t["values"].append([tf.header.frame_id, tf.child_frame_id])
+                elif schema.name == "sensor_msgs/msg/Image":
+                    lit = sum(1 for b in decoded.data if b)
+                    t["values"].append([decoded.height, decoded.width, decoded.encoding, decoded.step, len(decoded.data), lit])
                 elif schema.name == "sensor_msgs/msg/Range" and t["count"] == 1:
                     t["values"].append([decoded.radiation_type, decoded.max_range])
         except Exception as e:  # a file cut short ends in an error

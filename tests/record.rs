@@ -41,6 +41,28 @@ fn check(path: &Path, stream: bool) -> Value {
     serde_json::from_slice(&out.stdout).expect("mcap_check.py prints JSON")
 }
 
+/// The topics a Foxglove layout refers to: plot paths (`/topic.field`),
+/// image topics and the 3D panel's topic keys.
+fn layout_topics(v: &Value, out: &mut Vec<String>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                if k == "topics" {
+                    if let Value::Object(t) = x {
+                        out.extend(t.keys().cloned());
+                    }
+                } else if let (Some(s), true) = (x.as_str(), k == "value" || k == "imageTopic") {
+                    out.push(s.split('.').next().unwrap_or(s).to_owned());
+                } else {
+                    layout_topics(x, out);
+                }
+            }
+        }
+        Value::Array(a) => a.iter().for_each(|x| layout_topics(x, out)),
+        _ => {}
+    }
+}
+
 fn count(v: &Value, topic: &str) -> u64 {
     v["topics"][topic]["count"].as_u64().unwrap_or(0)
 }
@@ -149,6 +171,41 @@ fn a_recorded_run_reads_back_with_an_independent_reader() {
     let arena = &v["topics"]["/arena"]["values"][0];
     for ns in ["obstacles", "target", "walls"] {
         assert!(arena.as_array().unwrap().iter().any(|n| n == ns), "{arena}");
+    }
+    // The live raster: a mono8 image a second, a row per neuron and a
+    // column per 10 ms period, with spikes in it.
+    let rasters = v["topics"]["/brain/spike_raster"]["values"]
+        .as_array()
+        .expect("a raster channel")
+        .clone();
+    assert!(rasters.len() >= 20, "{} raster images", rasters.len());
+    for r in &rasters {
+        let (h, w) = (r[0].as_u64().unwrap(), r[1].as_u64().unwrap());
+        assert_eq!(
+            (w, &r[2], r[3].as_u64().unwrap()),
+            (100, &Value::from("mono8"), 100)
+        );
+        assert!(h >= 6, "{r}");
+        assert_eq!(r[4].as_u64().unwrap(), h * w, "{r}");
+    }
+    assert!(
+        rasters.iter().all(|r| r[5].as_u64().unwrap() > 0),
+        "{rasters:?}"
+    );
+    // Every topic the shipped Foxglove layout shows is in the recording.
+    let layout: Value = serde_json::from_str(
+        &std::fs::read_to_string(snn_nav_testkit::repo_root().join("docs/foxglove-layout.json"))
+            .unwrap(),
+    )
+    .unwrap();
+    let mut shown = Vec::new();
+    layout_topics(&layout, &mut shown);
+    assert!(shown.len() >= 6, "{shown:?}");
+    for t in &shown {
+        assert!(
+            !v["topics"][t.as_str()].is_null(),
+            "the layout shows {t}, not recorded"
+        );
     }
 
     // The recording gives back what the launcher heard.

@@ -73,6 +73,8 @@ pub struct BrainNodeParams {
     pub state_file: String,
     /// Record what the node publishes into this MCAP file ("": none).
     pub record: String,
+    /// Window of each `~/spike_raster` image, s (simulated; 0: none).
+    pub spike_raster_period: f64,
     /// Periodic checkpoints.
     pub checkpoint: CheckpointParams,
     /// Seconds (simulated) between `~/group_weights` messages.
@@ -122,6 +124,7 @@ impl NodeParams for BrainParams {
             positive(name, v)?;
         }
         non_negative("record_raster_seconds", n.record_raster_seconds)?;
+        non_negative("spike_raster_period", n.spike_raster_period)?;
         n.sensor_qos.validate()?;
         let period_ms = (n.control_period * 1000.0).round();
         if period_ms as u32 != self.brain.encoding.period_ms {

@@ -9,6 +9,7 @@
 //! | `cmd_vel` | `geometry_msgs/msg/Twist`, or `TwistStamped` (parameter `cmd_vel_type`) | reliable | published |
 //! | `~/dopamine` | `std_msgs/msg/Float32` | reliable | published, every period |
 //! | `~/spike_counts` | `snn_nav_msgs/msg/SpikeCounts` (motor groups) | sensor data | published, every period |
+//! | `~/spike_raster` | `sensor_msgs/msg/Image` (`mono8`, a row per neuron, a column per period) | sensor data | published, every `spike_raster_period` (0: never) |
 //! | `~/group_weights` | `snn_nav_msgs/msg/GroupWeights` | reliable | published every `group_weights_period` |
 //!
 //! Run as a process it also serves the ROS 2 parameter services
@@ -30,12 +31,14 @@ use std::time::Duration;
 
 use ros2_client::{Context, NodeOptions};
 use snn_nav_brain::record::{Recorder, Records};
+use snn_nav_brain::spike_image::SpikeImage;
 use snn_nav_brain::{Action, Brain, Phase, SensorHold, SensorInput};
 use snn_nav_config::decl::ParamValue;
 use snn_nav_config::{BrainParams, BrainTimeMode, CmdVelType, LiveParams, Params};
 use snn_nav_msgs::RosMessage;
 use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{GroupWeights, Reward, SpikeCounts};
+use snn_nav_msgs::sensor_msgs::Image;
 use snn_nav_msgs::std_msgs::{Float32, String as RosString};
 use snn_nav_persist::CheckpointStore;
 use snn_nav_ros::clock::SimClock;
@@ -227,6 +230,8 @@ struct Pubs {
     dopamine: Pub<Float32>,
     spikes: Pub<SpikeCounts>,
     weights: Pub<GroupWeights>,
+    /// `~/spike_raster`, when `spike_raster_period` > 0.
+    raster: Option<(SpikeImage, Pub<Image>)>,
 }
 
 /// The brain node, ready to [`run`](BrainNode::run).
@@ -322,7 +327,7 @@ impl BrainNode {
             }),
         });
 
-        let pubs = Pubs {
+        let mut pubs = Pubs {
             cmd: match params.node.cmd_vel_type {
                 CmdVelType::Twist => CmdPublisher::Twist(node.publisher(
                     "cmd_vel",
@@ -349,7 +354,15 @@ impl BrainNode {
                 GroupWeights::type_name(),
                 qos::reliable(),
             )?,
+            raster: None,
         };
+        if params.node.spike_raster_period > 0.0 {
+            let window_ms = (params.node.spike_raster_period * 1e3).round() as u64;
+            let bin_ms = u64::from(params.brain.encoding.period_ms);
+            let image = SpikeImage::new(brain.network(), window_ms, bin_ms);
+            let p = node.publisher("~/spike_raster", Image::type_name(), qos::sensor_data())?;
+            pubs.raster = Some((image, p));
+        }
         let mut recorder = Recorder::new(
             params.node.record_raster_seconds,
             params.node.control_period,
@@ -564,6 +577,7 @@ impl BrainNode {
             .before_tick(&self.brain, cause == Reward::TARGET_REACHED, t);
         let action = self.brain.tick(input, reward)?;
         self.recorder.after_tick(&mut self.brain);
+        self.publish_raster(stamp)?;
         self.summary.ticks += 1;
         self.publish_cmd(action)?;
         self.publish_outputs(stamp)?;
@@ -615,6 +629,29 @@ impl BrainNode {
                 },
             )?;
         }
+        Ok(())
+    }
+
+    /// The spike raster image, when its window ended.
+    fn publish_raster(&mut self, stamp: u64) -> Result<(), BrainNodeError> {
+        let Some((image, publisher)) = &mut self.pubs.raster else {
+            return Ok(());
+        };
+        let Some(img) = image.after_tick(self.brain.network_mut()) else {
+            return Ok(());
+        };
+        publisher.send(
+            "~/spike_raster",
+            Image {
+                header: header(stamp, ""),
+                height: img.height,
+                width: img.width,
+                encoding: "mono8".into(),
+                is_bigendian: 0,
+                step: img.width,
+                data: img.pixels,
+            },
+        )?;
         Ok(())
     }
 

@@ -154,6 +154,10 @@ pub async fn start_with(
     brain_p.node.seed = c.launcher.seed;
     brain_p.node.record_raster_seconds = c.launcher.protocol.record.raster_seconds;
     brain_p.node.group_weights_period = c.launcher.protocol.record.weights_every;
+    // The live raster for the view, unless the user chose a window.
+    if (opts.record.is_some() || opts.live.is_some()) && brain_p.node.spike_raster_period == 0.0 {
+        brain_p.node.spike_raster_period = 1.0;
+    }
 
     let context = |node: &str| -> anyhow::Result<ros2_client::Context> {
         let enclave = fully_qualified(ns, node);

@@ -24,7 +24,7 @@ use snn_nav_msgs::geometry_msgs::{Twist, TwistStamped};
 use snn_nav_msgs::msg::{ColourReading, EpisodeEvent, GroupWeights, Reward, SpikeCounts};
 use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_msgs::rosgraph_msgs::Clock;
-use snn_nav_msgs::sensor_msgs::Range;
+use snn_nav_msgs::sensor_msgs::{Image, Range};
 use snn_nav_msgs::std_msgs::{Float32, Float64MultiArray, String as RosString};
 use snn_nav_msgs::{RosMessage, from_cdr, to_cdr};
 use snn_nav_ros::names::NameError;
@@ -137,6 +137,7 @@ fn kinds() -> HashMap<&'static str, Kind> {
             type_name::<GroupWeights>(),
             kind::<GroupWeights>(true, None),
         ),
+        (type_name::<Image>(), kind::<Image>(true, None)),
         (type_name::<RosString>(), kind::<RosString>(false, None)),
         (
             type_name::<Float64MultiArray>(),

@@ -72,6 +72,13 @@ pub(crate) static DECLARATIONS: &[D] = &[
         "MCAP file (ROS 2 message encoding) that records every message this node publishes, as it publishes it; empty: none (snn-nav run has --record)",
     ),
     D::new(
+        "spike_raster_period",
+        T::Double,
+        "s",
+        "Window of each ~/spike_raster image (sensor_msgs/Image mono8: a row per neuron in group order, a column per control period, white where it spiked), in simulated time; 0: not published",
+    )
+    .constraints(">= 0"),
+    D::new(
         "checkpoint.dir",
         T::String,
         "",
