@@ -4,7 +4,7 @@
 # and `create_permission DIR NAME POLICY` make, with permissions that fit
 # the robot's topics (README "Topics", SPEC section 4).
 #
-#   scripts/keystore.sh DIR                        # enclaves /simulator /brain /reward /viewer /operator /launcher
+#   scripts/keystore.sh DIR                        # enclaves /simulator /brain /reward /scan_to_range /viewer /operator /launcher
 #   scripts/keystore.sh DIR --namespace /robot1    # /robot1/simulator, /robot1/brain, ...
 #   scripts/keystore.sh DIR --enclave /robot1/brain --enclave /robot1/teleop=operator
 #
@@ -13,7 +13,7 @@
 #   --enclave PATH[=ROLE]
 #                        create this enclave instead of the defaults (repeat
 #                        for several). ROLE is one of simulator, brain,
-#                        reward, viewer, operator, none; without it the role
+#                        reward, scan_to_range, viewer, operator, none; without it the role
 #                        is the last path component, and a name that is no
 #                        role gets the ROS 2 plumbing only (role none).
 #   --force              new keys and certificates for the named enclaves
@@ -67,7 +67,7 @@ DAYS=3650
 NOT_BEFORE=""
 NOT_AFTER=""
 CA_NAME="sros2testCA"
-ROLES=(simulator brain reward viewer operator)
+ROLES=(simulator brain reward scan_to_range viewer operator)
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -297,8 +297,9 @@ role_pub() {
   local ns="$1"
   case "$3" in
     simulator) echo "rt$ns/ultrasonic/left rt$ns/ultrasonic/right rt$ns/colour/left rt$ns/colour/right rt$ns/odom rt$ns/reward rt$ns/episode rt/clock rt$ns/clock" ;;
-    brain) echo "rt$ns/cmd_vel rt$ns/brain/dopamine rt$ns/brain/spike_counts rt$ns/brain/group_weights" ;;
+    brain) echo "rt$ns/cmd_vel rt$ns/brain/dopamine rt$ns/brain/spike_counts rt$ns/brain/group_weights rt$ns/brain/spike_raster" ;;
     reward) echo "rt$ns/reward" ;;
+    scan_to_range) echo "rt$ns/ultrasonic/left rt$ns/ultrasonic/right" ;;
     operator) echo "rt$ns/wheel_commands rt$ns/brain/phase" ;;
     viewer | none) ;;
   esac
@@ -309,6 +310,7 @@ role_sub() {
     simulator) echo "rt$ns/cmd_vel rt$ns/wheel_commands" ;;
     brain) echo "rt$ns/ultrasonic/left rt$ns/ultrasonic/right rt$ns/colour/left rt$ns/colour/right rt$ns/reward rt$ns/brain/phase" ;;
     reward) echo "rt$ns/ultrasonic/left rt$ns/ultrasonic/right rt$ns/colour/left rt$ns/colour/right" ;;
+    scan_to_range) echo "rt$ns/scan" ;;
     viewer | operator) echo "rt$ns/* rt/rosout" ;;
     none) ;;
   esac

@@ -456,7 +456,8 @@ fn plain_cyclone_participant_neither_sees_nor_drives_the_robot() {
 /// An authenticated participant whose permissions lack `cmd_vel` (the
 /// reward enclave: it publishes `reward` only) cannot publish it: creating
 /// the topic or writer is refused. The viewer may read everything but
-/// write nothing of the robot's.
+/// write nothing of the robot's; the LaserScan adapter only turns `scan`
+/// into the two ultrasonic ranges.
 #[test]
 fn authenticated_participant_without_the_grant_cannot_publish_cmd_vel() {
     const DOMAIN: u16 = 163;
@@ -470,6 +471,8 @@ fn authenticated_participant_without_the_grant_cannot_publish_cmd_vel() {
             "/reward",
             "--enclave",
             "/viewer",
+            "--enclave",
+            "/scan_to_range",
         ],
     );
     let sim_ctx = secured(DOMAIN, ks.path(), "/simulator");
@@ -478,7 +481,7 @@ fn authenticated_participant_without_the_grant_cannot_publish_cmd_vel() {
         .subscription::<Twist>("cmd_vel", twist_type(), qos::reliable())
         .unwrap();
 
-    for enclave in ["reward", "viewer"] {
+    for enclave in ["reward", "viewer", "scan_to_range"] {
         let ctx = secured(DOMAIN, ks.path(), &format!("/{enclave}"));
         let mut n = node(&ctx, enclave);
         match n.publisher::<Twist>("cmd_vel", twist_type(), qos::reliable()) {
@@ -510,6 +513,22 @@ fn authenticated_participant_without_the_grant_cannot_publish_cmd_vel() {
     let mut vn = node(&viewer_ctx, "viewer");
     vn.subscription::<Twist>("cmd_vel", twist_type(), qos::reliable())
         .expect("the viewer reads cmd_vel");
+    // The LaserScan adapter reads scan and publishes the two ranges only.
+    use snn_nav_msgs::RosMessage;
+    use snn_nav_msgs::sensor_msgs::{LaserScan, Range};
+    let scan_ctx = secured(DOMAIN, ks.path(), "/scan_to_range");
+    let mut sn = node(&scan_ctx, "scan_to_range");
+    sn.subscription::<LaserScan>("scan", LaserScan::type_name(), qos::sensor_data())
+        .expect("scan_to_range reads scan");
+    for t in ["ultrasonic/left", "ultrasonic/right"] {
+        sn.publisher::<Range>(t, Range::type_name(), qos::sensor_data())
+            .unwrap_or_else(|e| panic!("scan_to_range publishes {t}: {e}"));
+    }
+    assert!(
+        sn.publisher::<Range>("colour/left", Range::type_name(), qos::sensor_data())
+            .is_err(),
+        "scan_to_range may not publish colour/left"
+    );
 }
 
 /// The enclave folder of `enclave` in `ks`.
