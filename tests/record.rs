@@ -5,7 +5,8 @@
 //! published them, log times monotonic. A file cut short still reads up to
 //! its last whole chunk, and the recording gives back the results the
 //! launcher heard, which `snn-nav figures --from RUN.mcap` draws. Nodes run
-//! by hand with `-p record:=FILE` each record what they publish.
+//! by hand with `-p record:=FILE` each record what they publish, and
+//! `snn-nav record` records nodes in other processes over DDS.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -499,4 +500,64 @@ fn the_launcher_refuses_a_node_record_parameter() {
         e.contains("brain:record:=x.mcap") && e.contains("--record"),
         "{e}"
     );
+}
+
+#[test]
+fn snn_nav_record_subscribes_to_nodes_in_other_processes() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("hand.mcap");
+    let domain = 193;
+    // The recorder first (it subscribes), then a simulator alone in real
+    // time: its sensors, odometry, clock and episodes come over DDS.
+    let mut rec = Command::new(env!("CARGO_BIN_EXE_snn-nav"));
+    rec.arg("record")
+        .arg(&file)
+        .args(["--domain", &domain.to_string(), "--duration", "15"])
+        .env_remove("RUST_LOG")
+        .env_remove("SNN_NAV_DDS_INTERFACES")
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    let long = std::time::Duration::from_secs(60);
+    let mut rec = snn_nav_testkit::Running::spawn("snn-nav record", rec, long);
+    let mut sim = Command::new(env!("CARGO_BIN_EXE_snn-nav"));
+    sim.args(["node", "simulator", "--ros-args"])
+        .args(["-p", "time_mode:=realtime", "-p", "realtime_factor:=5.0"])
+        .args([
+            "-p",
+            "episodes.count:=3",
+            "-p",
+            "world.episode.timeout:=4.0",
+        ])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env_remove("RUST_LOG")
+        .env_remove("SNN_NAV_DDS_INTERFACES")
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    let mut sim = snn_nav_testkit::Running::spawn("simulator", sim, long);
+    let out = sim.wait().clone();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = rec.wait().clone();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{:?}\n{err}", out.status);
+
+    let v = check(&file, false);
+    assert!(v["error"].is_null(), "{}", v["error"]);
+    // Best effort over DDS: the first frames may come before discovery.
+    let frames = count(&v, "/odom");
+    assert!(frames >= 500, "{frames} odometry messages: {v}");
+    for t in ["/ultrasonic/left", "/colour/right", "/clock", "/tf"] {
+        assert!(
+            count(&v, t) + 50 >= frames,
+            "{t}: {} of {frames}",
+            count(&v, t)
+        );
+    }
+    assert!(count(&v, "/episode") >= 2, "{v}");
+    assert!(count(&v, "/arena") >= 1, "{v}");
 }
