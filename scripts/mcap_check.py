@@ -61,6 +61,10 @@ def main():
                     t["values"].append(len(decoded.mean_weight))
                 elif schema.name == "visualization_msgs/msg/MarkerArray":
                     t["values"].append(sorted({m.ns for m in decoded.markers if m.ns}))
+                    # Obstacle 0 where each message puts it (moving obstacles).
+                    o0 = [m for m in decoded.markers if m.ns == "obstacles" and m.id == 0]
+                    if o0 and len(t.setdefault("obstacle0", [])) < 5000:
+                        t["obstacle0"].append([o0[0].pose.position.x, o0[0].pose.position.y])
                 elif schema.name == "tf2_msgs/msg/TFMessage" and t["count"] == 1:
                     tf = decoded.transforms[0]
                     t["values"].append([tf.header.frame_id, tf.child_frame_id])

@@ -561,3 +561,56 @@ fn snn_nav_record_subscribes_to_nodes_in_other_processes() {
     assert!(count(&v, "/episode") >= 2, "{v}");
     assert!(count(&v, "/arena") >= 1, "{v}");
 }
+
+#[test]
+fn moving_obstacles_move_in_the_recorded_arena() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("moving.mcap");
+    let mut o: Vec<String> = OVERRIDES.iter().map(|s| s.to_string()).collect();
+    o[0] = "launcher:protocol.train.sim_seconds:=10.0".into();
+    o.push("simulator:world.obstacles.speed:=0.1".into());
+    let c = Configs::load(&[], &o).unwrap();
+    let opts = dds::RunOptions {
+        record: Some(path.clone()),
+        live: None,
+    };
+    let (result, _) =
+        dds::run_dds_blocking_with(&c, &dds::Placement::loopback(194), true, &opts).unwrap();
+    let v = check(&path, false);
+    assert!(v["error"].is_null(), "{}", v["error"]);
+    // Every 0.1 s of each episode the obstacles where the simulator has
+    // them (replayed from the scenario: their motion does not depend on
+    // the robot), besides the arena at each start.
+    let episodes = (result.train.episodes.len() + result.test.episodes.len()) as u64;
+    let arena = count(&v, "/arena");
+    assert!(
+        arena > 50 + episodes,
+        "{arena} arena messages, {episodes} episodes"
+    );
+    let track: Vec<(f64, f64)> = v["topics"]["/arena"]["obstacle0"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect();
+    let half = 0.5 * c.sim.world.arena.size_x;
+    assert!(
+        track.iter().all(|(x, y)| x.abs() < half && y.abs() < half),
+        "{track:?}"
+    );
+    let moved = track.windows(2).filter(|w| w[0] != w[1]).count();
+    assert!(
+        moved * 2 > track.len(),
+        "obstacle 0 still in most messages: {track:?}"
+    );
+    // At 0.1 m/s, a step of 0.1 s moves it by 1 cm (or it bounced).
+    let step = track
+        .windows(2)
+        .map(|w| ((w[1].0 - w[0].0).powi(2) + (w[1].1 - w[0].1).powi(2)).sqrt())
+        .filter(|d| *d < 0.05)
+        .fold(0.0f64, f64::max);
+    assert!(
+        (0.009..=0.0111).contains(&step),
+        "largest 0.1 s step {step} m"
+    );
+}

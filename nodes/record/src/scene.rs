@@ -1,6 +1,7 @@
 //! The view's topics, for Foxglove's 3D panel: the robot's pose as `/tf`
 //! (`odom` → `base_link`, from each `odom` message), each episode's arena
-//! (walls, obstacles, target) as a `MarkerArray` on `arena`, and the path
+//! (walls, obstacles, target) as a `MarkerArray` on `arena` (moving
+//! obstacles again every 0.1 s, replayed from the scenario), and the path
 //! driven as line-strip `Marker`s on `path`, one per simulated second;
 //! for a plot, `success_rate` (`std_msgs/Float32`): the fraction of the
 //! phase's last [`WINDOW`] ended episodes that reached the target, after
@@ -15,7 +16,7 @@ use snn_nav_msgs::tf2_msgs::TFMessage;
 use snn_nav_msgs::to_cdr;
 use snn_nav_msgs::visualization_msgs::{Marker, MarkerArray};
 use snn_nav_wire::time::{stamp_ns, time};
-use snn_nav_world::{Scenario, WorldConfig};
+use snn_nav_world::{ObstacleMotion, Scenario, WorldConfig};
 
 use crate::file::RecordError;
 use crate::recorder::Out;
@@ -40,7 +41,24 @@ pub struct Scene {
     segment: Vec<Point>,
     segment_id: i32,
     frame: String,
+    /// This episode's moving obstacles, replayed from its start (their
+    /// motion does not depend on the robot): the motion, the scenario,
+    /// the episode's start time and the physics steps replayed so far.
+    moving: Option<Moving>,
 }
+
+/// Moving obstacles being replayed.
+struct Moving {
+    motion: ObstacleMotion,
+    scenario: Scenario,
+    start_ns: u64,
+    dt_ns: u64,
+    steps: u64,
+}
+
+/// Physics steps the replay catches up at most per `odom` message (a gap
+/// in the odometry longer than this many steps is not replayed whole).
+const MAX_CATCH_UP: u64 = 100_000;
 
 fn encode<T: serde::Serialize>(topic: &str, m: &T) -> Result<Vec<u8>, RecordError> {
     to_cdr(m).map_err(|e| RecordError::Encode {
@@ -73,6 +91,7 @@ impl Scene {
             segment: Vec::new(),
             segment_id: 0,
             frame: "odom".into(),
+            moving: None,
         })
     }
 
@@ -97,6 +116,7 @@ impl Scene {
         };
         file.write(self.tf, t, &encode("/tf", &tf)?)?;
         if self.odom_seen.is_multiple_of(PATH_EVERY) {
+            self.move_obstacles(file, &o.header, t)?;
             self.segment.push(p.position);
             if self.segment.len() > POINTS_PER_SEGMENT {
                 let marker = Marker {
@@ -136,6 +156,7 @@ impl Scene {
             return Ok(());
         }
         if e.event != EpisodeEvent::STARTED {
+            self.moving = None;
             self.ended.push(e.event == EpisodeEvent::REACHED);
             let last = &self.ended[self.ended.len().saturating_sub(WINDOW)..];
             let rate = Float32 {
@@ -160,6 +181,7 @@ impl Scene {
         self.segment.clear();
         self.odom_seen = 0;
         let markers = self.arena_markers(&header, e);
+        self.moving = self.replay(e, t);
         let mut all = vec![clear];
         all.extend(markers);
         file.write(
@@ -167,6 +189,55 @@ impl Scene {
             t,
             &encode("arena", &MarkerArray { markers: all })?,
         )
+    }
+
+    /// The episode's scenario, regenerated from its seed, if it is the one
+    /// the event names (the same target).
+    fn scenario(&self, e: &EpisodeEvent) -> Option<Scenario> {
+        let s = Scenario::generate(self.world.as_ref()?, e.scenario_seed).ok()?;
+        let same = (s.target.position[0] - e.target_x).abs() < 1e-6
+            && (s.target.position[1] - e.target_y).abs() < 1e-6;
+        same.then_some(s)
+    }
+
+    /// The replay of the episode's obstacles, if any of them moves.
+    fn replay(&self, e: &EpisodeEvent, start_ns: u64) -> Option<Moving> {
+        let w = self.world.as_ref()?;
+        let scenario = self.scenario(e)?;
+        let motion = ObstacleMotion::new(w, &scenario).ok()?;
+        motion.is_moving().then(|| Moving {
+            motion,
+            scenario,
+            start_ns,
+            dt_ns: ((w.physics.dt * 1e9).round() as u64).max(1),
+            steps: 0,
+        })
+    }
+
+    /// The moving obstacles where they are at `t`, as `arena` markers that
+    /// replace the episode's obstacle markers.
+    fn move_obstacles(&mut self, file: &mut Out, h: &Header, t: u64) -> Result<(), RecordError> {
+        let Some(m) = &mut self.moving else {
+            return Ok(());
+        };
+        let due = t.saturating_sub(m.start_ns) / m.dt_ns;
+        let from = m.steps.max(due.saturating_sub(MAX_CATCH_UP));
+        for _ in from..due {
+            m.motion.step();
+        }
+        m.steps = m.steps.max(due);
+        let header = Header {
+            stamp: h.stamp,
+            frame_id: self.frame.clone(),
+        };
+        let markers = m
+            .motion
+            .poses()
+            .zip(&m.scenario.obstacles)
+            .enumerate()
+            .map(|(i, (p, o))| obstacle_marker(&header, i, [p.x, p.y], p.theta, o))
+            .collect();
+        file.write(self.arena, t, &encode("arena", &MarkerArray { markers })?)
     }
 
     /// Walls, obstacles (when the scenario regenerates from its seed to
@@ -202,29 +273,9 @@ impl Scene {
                 ..base(0, "walls", Marker::LINE_STRIP)
             });
             target_radius = w.target.radius;
-            if let Ok(s) = Scenario::generate(w, e.scenario_seed) {
-                let same = (s.target.position[0] - e.target_x).abs() < 1e-6
-                    && (s.target.position[1] - e.target_y).abs() < 1e-6;
-                if same {
-                    for (i, o) in s.obstacles.iter().enumerate() {
-                        out.push(Marker {
-                            pose: Pose {
-                                position: Point {
-                                    x: o.center[0],
-                                    y: o.center[1],
-                                    z: 0.05,
-                                },
-                                orientation: Quaternion::from_yaw(o.yaw),
-                            },
-                            scale: Vector3 {
-                                x: 2.0 * o.half_extents[0],
-                                y: 2.0 * o.half_extents[1],
-                                z: 0.1,
-                            },
-                            color: colour(o.colour.r, o.colour.g, o.colour.b, 1.0),
-                            ..base(i as i32, "obstacles", Marker::CUBE)
-                        });
-                    }
+            if let Some(s) = self.scenario(e) {
+                for (i, o) in s.obstacles.iter().enumerate() {
+                    out.push(obstacle_marker(header, i, o.center, o.yaw, o));
                 }
             }
         }
@@ -246,5 +297,38 @@ impl Scene {
             ..base(0, "target", Marker::CYLINDER)
         });
         out
+    }
+}
+
+/// Obstacle `i` as a cube marker at `center`, `yaw` (ns `obstacles`).
+fn obstacle_marker(
+    header: &Header,
+    i: usize,
+    center: [f64; 2],
+    yaw: f64,
+    o: &snn_nav_world::Obstacle,
+) -> Marker {
+    Marker {
+        header: header.clone(),
+        ns: "obstacles".into(),
+        id: i as i32,
+        type_: Marker::CUBE,
+        action: Marker::ADD,
+        lifetime: Duration::default(),
+        pose: Pose {
+            position: Point {
+                x: center[0],
+                y: center[1],
+                z: 0.05,
+            },
+            orientation: Quaternion::from_yaw(yaw),
+        },
+        scale: Vector3 {
+            x: 2.0 * o.half_extents[0],
+            y: 2.0 * o.half_extents[1],
+            z: 0.1,
+        },
+        color: colour(o.colour.r, o.colour.g, o.colour.b, 1.0),
+        ..Default::default()
     }
 }
