@@ -21,6 +21,7 @@ simulator:
       reliability: best_effort      # best_effort (rclcpp's SensorDataQoS) or reliable
       depth: 5                      # count, history kept per topic
     publish_clock: true             # bool, publish /clock (simulated time)
+    sensor_period: 0.0              # s, realtime: publish the four sensor topics once per this period, as a 10-50 Hz driver does (0: every control period; odometry, clock, reward stay at the control period)
     record: ""                      # path of an MCAP file recording what this node publishes, plus the view's /tf and markers ("": none; snn-nav run has --record)
     noise_seed: 7                   # seed of the sensor noise generators
     noise_preset: none              # sensor noise preset (config/noise/NAME.yaml) laid over the robot profile: none, hcsr04, harsh

@@ -9,7 +9,7 @@ use snn_nav_session::{FaultConfig, SessionConfig};
 use snn_nav_world::WorldConfig;
 
 use crate::decl::Declaration;
-use crate::error::{ConfigError, positive};
+use crate::error::{ConfigError, non_negative, positive};
 use crate::file::Params;
 use crate::load::NodeParams;
 use crate::qos::SensorQos;
@@ -112,6 +112,10 @@ pub struct SimulatorParams {
     pub sensor_qos: SensorQos,
     /// Publish `/clock`.
     pub publish_clock: bool,
+    /// Realtime: publish the four sensor topics once per this period (s;
+    /// 0: every control period), as a driver slower than the control loop
+    /// does; odometry, clock and reward stay at the control period.
+    pub sensor_period: f64,
     /// Record what the node publishes into this MCAP file ("": none).
     pub record: String,
     /// Frame ids.
@@ -147,6 +151,27 @@ impl NodeParams for SimulatorParams {
         positive("control_period", self.control_period)?;
         positive("watchdog_timeout", self.watchdog_timeout)?;
         positive("lockstep_resend", self.lockstep_resend)?;
+        non_negative("sensor_period", self.sensor_period)?;
+        if self.sensor_period > 0.0 {
+            if self.time_mode == TimeMode::Lockstep {
+                return Err(ConfigError::invalid(
+                    "sensor_period",
+                    format!(
+                        "is {} s, but the lockstep waits for every sensor of every frame: 0 (every period), or time_mode realtime",
+                        self.sensor_period
+                    ),
+                ));
+            }
+            if self.sensor_period < self.control_period {
+                return Err(ConfigError::invalid(
+                    "sensor_period",
+                    format!(
+                        "is {} s, shorter than control_period ({} s): 0 (every period) or at least the control period",
+                        self.sensor_period, self.control_period
+                    ),
+                ));
+            }
+        }
         self.sensor_qos.validate()?;
         self.world
             .validate()

@@ -481,6 +481,9 @@ impl SimulatorNode {
             "reward",
             reward::reward_message(ns, &p.frames.base, &f.reward),
         )?;
+        if !sensors_due(ns, p.control_period, p.sensor_period) {
+            return Ok(());
+        }
         let us_frames = [&p.frames.ultrasonic_left, &p.frames.ultrasonic_right];
         let colour_frames = [&p.frames.colour_left, &p.frames.colour_right];
         for side in [LEFT, RIGHT] {
@@ -736,5 +739,37 @@ fn decode_command<T>(
             Err(error) => Incoming::Bad { topic, error },
         },
         Err(message) => Incoming::ReadError { topic, message },
+    }
+}
+
+/// Whether the frame at `ns` publishes the sensors: every frame when
+/// `sensor_period` is 0, else the first frame at or after each multiple of
+/// it (a multiple in the control period ending at `ns`).
+fn sensors_due(ns: u64, control_period: f64, sensor_period: f64) -> bool {
+    if sensor_period <= 0.0 {
+        return true;
+    }
+    let sp = ((sensor_period * 1e9).round() as u64).max(1);
+    let cp = (control_period * 1e9).round() as u64;
+    ns / sp > ns.saturating_sub(cp) / sp || ns == 0
+}
+
+#[cfg(test)]
+mod sensor_period_tests {
+    use super::sensors_due;
+
+    #[test]
+    fn sensors_go_out_once_per_sensor_period() {
+        let frames = |sp: f64| {
+            (0..1000u64)
+                .filter(|k| sensors_due(k * 10_000_000, 0.01, sp))
+                .count()
+        };
+        assert_eq!(frames(0.0), 1000);
+        assert_eq!(frames(0.01), 1000);
+        assert_eq!(frames(0.05), 200);
+        assert_eq!(frames(0.1), 100);
+        // 30 Hz: a multiple of 1/30 s falls in 300 of the 1000 periods.
+        assert_eq!(frames(1.0 / 30.0), 300);
     }
 }

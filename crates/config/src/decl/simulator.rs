@@ -174,6 +174,13 @@ pub(crate) static DECLARATIONS: &[D] = &[
     ),
     D::new("noise_seed", T::Integer, "", "Seed of the sensor noise"),
     D::new(
+        "sensor_period",
+        T::Double,
+        "s",
+        "Realtime: the four sensor topics are published once per this period, as a driver slower than the control loop does (0: every control period); odometry, clock and reward stay at the control period",
+    )
+    .constraints(">= 0; 0 or >= control_period; realtime only"),
+    D::new(
         "record",
         T::String,
         "",
