@@ -27,6 +27,7 @@ pub mod launcher;
 pub mod live;
 pub mod load;
 pub mod noise;
+mod overlay;
 pub mod qos;
 pub mod reward;
 pub mod robot;

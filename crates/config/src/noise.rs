@@ -11,6 +11,7 @@
 
 use crate::error::ConfigError;
 use crate::file::{ParamFile, Params};
+use crate::overlay::Overlays;
 use crate::shipped::NOISE_PRESETS;
 
 /// The preset the shipped simulator file selects: exact sensors.
@@ -19,50 +20,38 @@ pub const DEFAULT: &str = "none";
 /// The parameter that selects the preset (the simulator's only).
 pub const PARAM: &str = "noise_preset";
 
+const PRESETS: Overlays = Overlays {
+    what: "noise preset",
+    param: PARAM,
+    dir: "config/noise",
+    files: &NOISE_PRESETS,
+};
+
 /// The names of every known preset, the default first.
 pub fn names() -> impl Iterator<Item = &'static str> {
-    NOISE_PRESETS.iter().map(|(n, _)| *n)
+    PRESETS.names()
 }
 
 /// `Ok` for a known preset name, else an error listing the known ones.
 pub fn check(name: &str) -> Result<(), ConfigError> {
-    if names().any(|n| n == name) {
-        Ok(())
-    } else {
-        Err(ConfigError::invalid(
-            PARAM,
-            format!(
-                "unknown noise preset {name:?} (known: {}; their files are config/noise/NAME.yaml)",
-                names().collect::<Vec<_>>().join(", ")
-            ),
-        ))
-    }
+    PRESETS.check(name)
 }
 
 /// Where preset `name` lives in the repository, for messages.
 pub fn path(name: &str) -> String {
-    format!("config/noise/{name}.yaml")
+    PRESETS.path(name)
 }
 
 /// The parsed preset `name` (embedded in the binary).
 pub fn preset(name: &str) -> Result<ParamFile, ConfigError> {
-    check(name)?;
-    let (_, text) = NOISE_PRESETS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .expect("checked above");
-    Ok(ParamFile::parse(text, &path(name))?)
+    PRESETS.file(name)
 }
 
 /// Preset `name`'s parameters for the node whose shipped section is `node`,
 /// or `None` when the preset does not concern it (presets hold only a
 /// `simulator` section).
 pub fn section(name: &str, node: &str) -> Result<Option<Params>, ConfigError> {
-    let f = preset(name)?;
-    if !f.has_node("/", node) {
-        return Ok(None);
-    }
-    Ok(Some(f.node_params("/", node)?))
+    PRESETS.section(name, node)
 }
 
 /// The preset a merged tree selects (its `noise_preset` parameter),

@@ -7,6 +7,7 @@
 
 use crate::error::ConfigError;
 use crate::file::{ParamFile, Params};
+use crate::overlay::Overlays;
 use crate::shipped::ROBOTS;
 
 /// The profile a node gets when nothing selects another.
@@ -15,39 +16,31 @@ pub const DEFAULT: &str = "turtlebot3_burger";
 /// The parameter that selects the profile.
 pub const PARAM: &str = "robot";
 
+const PROFILES: Overlays = Overlays {
+    what: "robot profile",
+    param: PARAM,
+    dir: "config/robots",
+    files: &ROBOTS,
+};
+
 /// The names of every known profile, the default first.
 pub fn names() -> impl Iterator<Item = &'static str> {
-    ROBOTS.iter().map(|(n, _)| *n)
+    PROFILES.names()
 }
 
 /// `Ok` for a known profile name, else an error listing the known ones.
 pub fn check(name: &str) -> Result<(), ConfigError> {
-    if names().any(|n| n == name) {
-        Ok(())
-    } else {
-        Err(ConfigError::invalid(
-            PARAM,
-            format!(
-                "unknown robot profile {name:?} (known: {}; their files are config/robots/NAME.yaml)",
-                names().collect::<Vec<_>>().join(", ")
-            ),
-        ))
-    }
+    PROFILES.check(name)
 }
 
 /// Where profile `name` lives in the repository, for messages.
 pub fn path(name: &str) -> String {
-    format!("config/robots/{name}.yaml")
+    PROFILES.path(name)
 }
 
 /// The parsed profile `name` (embedded in the binary).
 pub fn profile(name: &str) -> Result<ParamFile, ConfigError> {
-    check(name)?;
-    let (_, text) = ROBOTS
-        .iter()
-        .find(|(n, _)| *n == name)
-        .expect("checked above");
-    Ok(ParamFile::parse(text, &path(name))?)
+    PROFILES.file(name)
 }
 
 /// Profile `name`'s parameters for the node whose shipped section is
@@ -55,11 +48,7 @@ pub fn profile(name: &str) -> Result<ParamFile, ConfigError> {
 /// Matched by the shipped section's name, not the running node's, so that
 /// a renamed or namespaced node gets its profile as it gets its defaults.
 pub fn section(name: &str, node: &str) -> Result<Option<Params>, ConfigError> {
-    let f = profile(name)?;
-    if !f.has_node("/", node) {
-        return Ok(None);
-    }
-    Ok(Some(f.node_params("/", node)?))
+    PROFILES.section(name, node)
 }
 
 /// The profile a merged tree selects (its `robot` parameter), checked.
