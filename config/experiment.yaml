@@ -8,6 +8,7 @@ launcher:
       train:
         sim_seconds: 1000.0         # s (simulated), training budget (the paper: 1000 simulated seconds)
         scenario_seed: 1001         # seed of the training scenarios
+        teacher: ground_truth       # training reward: ground_truth (the simulator's rule on true distances) or sensors (the reward node's rule, config/reward.yaml, on the robot's own readings, as on a real robot)
       test:
         episodes: 100               # count, testing episodes with frozen weights (the paper: 100)
         scenario_seed: 2002         # seed of the testing scenarios (never seen in training)

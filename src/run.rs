@@ -13,7 +13,7 @@ use snn_nav_ros::security::SecurityOptions;
 /// Options of `snn-nav run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Extra parameter files (any of the simulator, brain, launcher
+    /// Extra parameter files (any of the simulator, brain, reward, launcher
     /// sections).
     #[arg(long = "params-file")]
     pub params_files: Vec<String>,

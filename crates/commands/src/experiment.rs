@@ -29,7 +29,7 @@ use crate::report;
 /// Options of `snn-nav experiment`.
 #[derive(Debug, Args)]
 pub struct ExperimentArgs {
-    /// Extra parameter files (any of the simulator, brain, launcher
+    /// Extra parameter files (any of the simulator, brain, reward, launcher
     /// sections).
     #[arg(long = "params-file")]
     pub params_files: Vec<String>,

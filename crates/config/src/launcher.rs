@@ -11,6 +11,7 @@ use crate::decl::Declaration;
 use crate::error::{ConfigError, non_negative};
 use crate::file::{ParamFile, Params};
 use crate::load::{self, NodeParams};
+use crate::reward::RewardParams;
 use crate::shipped;
 use crate::simulator::SimulatorParams;
 
@@ -87,27 +88,30 @@ impl NodeParams for LauncherParams {
     }
 }
 
-/// All parameters of one experiment: the simulator's, the brain's and the
-/// launcher's.
+/// All parameters of one experiment: the simulator's, the brain's, the
+/// reward node's and the launcher's.
 #[derive(Debug, Clone)]
 pub struct Configs {
     /// The simulator node's.
     pub sim: SimulatorParams,
     /// The brain node's.
     pub brain: BrainParams,
+    /// The reward node's (its rule teaches with `protocol.train.teacher:
+    /// sensors`).
+    pub reward: RewardParams,
     /// The launcher's.
     pub launcher: LauncherParams,
 }
 
 /// The nodes whose parameters an experiment takes, in the order of
 /// `NODE:NAME:=VALUE` overrides.
-pub const NODES: [&str; 3] = ["simulator", "brain", "launcher"];
+pub const NODES: [&str; 4] = ["simulator", "brain", "reward", "launcher"];
 
 /// Splits `NODE:NAME:=VALUE` overrides by node. `robot:=NAME` without a
 /// node selects the robot profile of all of them: an experiment has one
 /// robot.
-fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 3], ConfigError> {
-    let mut out: [Vec<String>; 3] = Default::default();
+fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 4], ConfigError> {
+    let mut out: [Vec<String>; 4] = Default::default();
     for o in overrides {
         if o.split_once(":=")
             .is_some_and(|(n, _)| n.trim() == crate::robot::PARAM)
@@ -138,7 +142,7 @@ fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 3], ConfigError
 impl Configs {
     /// Shipped defaults, then the robot profile (`robot:=NAME`, see
     /// [`crate::robot`]), then `files` (each holds sections for any of the
-    /// three nodes, and at least one), then `NODE:NAME:=VALUE` overrides.
+    /// four nodes, and at least one), then `NODE:NAME:=VALUE` overrides.
     pub fn load(files: &[String], overrides: &[String]) -> Result<Self, ConfigError> {
         Self::from_files(&load::read_files(files)?, overrides)
     }
@@ -146,7 +150,7 @@ impl Configs {
     /// [`Self::load`] with the parameter files already parsed (from text
     /// kept elsewhere, as a sweep's study definition keeps it).
     pub fn from_files(files: &[ParamFile], overrides: &[String]) -> Result<Self, ConfigError> {
-        let [sim_o, brain_o, launcher_o] = split_overrides(overrides)?;
+        let [sim_o, brain_o, reward_o, launcher_o] = split_overrides(overrides)?;
         if let Some(f) = files
             .iter()
             .find(|f| !NODES.iter().any(|n| f.has_node("/", n)))
@@ -178,6 +182,12 @@ impl Configs {
             &with("brain"),
             &brain_o,
         )?)?;
+        let reward: RewardParams = load::typed(&load::tree::<RewardParams>(
+            "/",
+            "reward",
+            &with("reward"),
+            &reward_o,
+        )?)?;
         let launcher: LauncherParams = load::typed(&load::tree::<LauncherParams>(
             "/",
             "launcher",
@@ -187,6 +197,7 @@ impl Configs {
         let mut c = Self {
             sim,
             brain,
+            reward,
             launcher,
         };
         c.sim.world.obstacles.count = c.launcher.obstacles;
@@ -199,7 +210,7 @@ impl Configs {
         Ok(c)
     }
 
-    /// The three nodes must have selected the same robot profile: a brain
+    /// The four nodes must have selected the same robot profile: a brain
     /// scaled for one robot driving another is a mistake, and its numbers
     /// alone would not say which.
     fn check_same_robot(&self) -> Result<(), ConfigError> {
@@ -207,6 +218,7 @@ impl Configs {
         for (node, r) in [
             ("simulator", &self.sim.robot),
             ("brain", &self.brain.node.robot),
+            ("reward", &self.reward.robot),
         ] {
             if r != l {
                 return Err(ConfigError::invalid(
@@ -254,6 +266,7 @@ impl Configs {
         Setup {
             world: self.sim.world.clone(),
             reward: self.sim.reward.clone(),
+            sensor_rule: Some(self.reward.rule.clone()),
             session: self.sim.session(),
             protocol: self.launcher.protocol.clone(),
         }

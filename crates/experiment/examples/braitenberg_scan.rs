@@ -23,6 +23,7 @@ fn main() {
     let setup = Setup {
         world: sim.deserialize_at(&["world"]).unwrap(),
         reward: sim.deserialize_at(&["reward"]).unwrap(),
+        sensor_rule: None,
         session: snn_nav_session::SessionConfig {
             control_period: 0.01,
             noise_seed: 7,
@@ -32,6 +33,7 @@ fn main() {
             train: TrainProtocol {
                 sim_seconds: 0.0,
                 scenario_seed: 1,
+                teacher: Default::default(),
             },
             test: TestProtocol {
                 episodes: 200,

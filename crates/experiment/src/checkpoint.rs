@@ -40,7 +40,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use serde::{Deserialize, Serialize};
 use snn_nav_brain::{HoldState, Phase, SensorHold};
-use snn_nav_reward::RewardConfig;
+use snn_nav_reward::{RewardConfig, SensorRewardConfig};
 use snn_nav_session::{Event, ScenarioSource, Session, SessionConfig, SessionMark};
 use snn_nav_world::WorldConfig;
 
@@ -144,6 +144,7 @@ pub struct ProgressRef<'a> {
 struct SetupRef<'a> {
     world: &'a WorldConfig,
     reward: &'a RewardConfig,
+    sensor_rule: &'a Option<SensorRewardConfig>,
     session: &'a SessionConfig,
     protocol: &'a Protocol,
 }
@@ -153,6 +154,8 @@ struct SetupRef<'a> {
 struct SetupOwned {
     world: WorldConfig,
     reward: RewardConfig,
+    #[serde(default)]
+    sensor_rule: Option<SensorRewardConfig>,
     session: SessionConfig,
     protocol: Protocol,
 }
@@ -205,6 +208,7 @@ fn encode(
         setup: SetupRef {
             world: &setup.world,
             reward: &setup.reward,
+            sensor_rule: &setup.sensor_rule,
             session: &setup.session,
             protocol: &setup.protocol,
         },
@@ -226,6 +230,7 @@ impl TrainCheckpoint {
         let setup = Setup {
             world: self.setup.world.clone(),
             reward: self.setup.reward.clone(),
+            sensor_rule: self.setup.sensor_rule.clone(),
             session: self.setup.session.clone(),
             protocol: self.setup.protocol.clone(),
         };
@@ -287,6 +292,7 @@ impl TrainCheckpoint {
         let differs = [
             ("world", s.world != setup.world),
             ("reward", s.reward != setup.reward),
+            ("reward node rule", s.sensor_rule != setup.sensor_rule),
             ("session", s.session != setup.session),
             ("protocol", s.protocol != setup.protocol),
             ("controller", self.controller != controller),
@@ -413,8 +419,17 @@ fn train_phase(
     checkpoints: Option<Checkpoints<'_>>,
 ) -> Result<PhaseResult, ExperimentError> {
     let record = &setup.protocol.record;
+    let judge = setup.training_judge()?;
     let Some(Checkpoints { policy, sink, stop }) = checkpoints else {
-        return continue_phase(session, controller, Phase::Train, progress, record, None);
+        return continue_phase(
+            session,
+            controller,
+            Phase::Train,
+            progress,
+            record,
+            None,
+            judge,
+        );
     };
     let name = controller.name();
     let mut hook = |s: &Session, c: &mut dyn Controller, progress: ProgressRef<'_>| {
@@ -446,5 +461,6 @@ fn train_phase(
         progress,
         record,
         Some(&mut hook),
+        judge,
     )
 }

@@ -24,8 +24,7 @@ use serde::{Deserialize, Serialize};
 use snn_nav_brain::{
     Action, Brain, BrainConfig, BrainError, ColourSample, Filled, Phase, SensorHold, SensorInput,
 };
-use snn_nav_reward::Cause;
-use snn_nav_reward::RewardConfig;
+use snn_nav_reward::{Cause, RewardConfig, SensorJudge, SensorRewardConfig, SensorView};
 use snn_nav_session::{
     Command, Event, Frame, ScenarioSource, Session, SessionConfig, SessionError,
 };
@@ -86,6 +85,21 @@ pub struct TrainProtocol {
     pub sim_seconds: f64,
     /// Seed of the training scenarios.
     pub scenario_seed: u64,
+    /// Where the training reward comes from.
+    #[serde(default)]
+    pub teacher: Teacher,
+}
+
+/// Where the training reward comes from.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Teacher {
+    /// The simulator's ground truth (the paper's rule on true distances).
+    #[default]
+    GroundTruth,
+    /// The reward node's rule on the robot's own sensor readings, as on a
+    /// real robot ([`Setup::sensor_rule`]).
+    Sensors,
 }
 
 /// The testing phase.
@@ -520,7 +534,7 @@ pub fn run_phase(
     let started = session.begin_with_budget(source, budget_s)?;
     let progress =
         checkpoint::PhaseProgress::start(session.time_ns(), &started, controller.hold_periods());
-    continue_phase(session, controller, phase, progress, record, None)
+    continue_phase(session, controller, phase, progress, record, None, None)
 }
 
 /// Called at every episode start of a phase (after its `Started` event,
@@ -530,7 +544,11 @@ pub type EpisodeHook<'a> = dyn FnMut(&Session, &mut dyn Controller, checkpoint::
     + 'a;
 
 /// [`run_phase`] from `progress` (a phase just begun, or one resumed at an
-/// episode start), calling `hook` at each later episode start.
+/// episode start), calling `hook` at each later episode start. With a
+/// `judge`, the controller is rewarded by it from the readings (the reward
+/// node's view) instead of by the session's ground truth; it starts afresh
+/// at every episode start, since the robot's jump to its new start is not
+/// the robot's doing.
 pub fn continue_phase(
     session: &mut Session,
     controller: &mut dyn Controller,
@@ -538,6 +556,7 @@ pub fn continue_phase(
     progress: checkpoint::PhaseProgress,
     record: &RecordProtocol,
     mut hook: Option<&mut EpisodeHook<'_>>,
+    mut judge: Option<SensorJudge>,
 ) -> Result<PhaseResult, ExperimentError> {
     let checkpoint::PhaseProgress {
         t0_ns: t0,
@@ -570,12 +589,21 @@ pub fn continue_phase(
             ]);
         }
         periods += 1;
-        let reached = frame.reward.cause == Cause::TargetReached;
+        let (reward, reached) = match judge.as_mut() {
+            None => (
+                frame_reward(&frame),
+                frame.reward.cause == Cause::TargetReached,
+            ),
+            Some(j) => {
+                let r = j.judge(&SensorView::from(&frame.readings));
+                (r.value as f32, r.cause == Cause::TargetReached)
+            }
+        };
         let action = match received(&mut hold, &frame) {
-            Filled::Fresh(input) => controller.act(&input, frame_reward(&frame), reached)?,
+            Filled::Fresh(input) => controller.act(&input, reward, reached)?,
             Filled::Held { input, .. } => {
                 result.held_periods += 1;
-                controller.act(&input, frame_reward(&frame), reached)?
+                controller.act(&input, reward, reached)?
             }
             Filled::Missing { .. } => {
                 result.stopped_periods += 1;
@@ -609,6 +637,9 @@ pub fn continue_phase(
                 }
                 Event::Finished => {}
             }
+        }
+        if started && let Some(j) = judge.as_mut() {
+            j.reset();
         }
         if started && let Some(hook) = hook.as_deref_mut() {
             let progress = checkpoint::ProgressRef {
@@ -661,10 +692,35 @@ pub struct Setup {
     pub world: WorldConfig,
     /// The ground-truth reward rule.
     pub reward: RewardConfig,
+    /// The reward node's rule, judged on the sensor readings when training's
+    /// teacher is [`Teacher::Sensors`] (unused otherwise).
+    pub sensor_rule: Option<SensorRewardConfig>,
     /// Control period and noise seed.
     pub session: SessionConfig,
     /// The protocol.
     pub protocol: Protocol,
+}
+
+impl Setup {
+    /// The judge that rewards training: `None` for the ground truth, the
+    /// reward node's rule for [`Teacher::Sensors`].
+    pub fn training_judge(&self) -> Result<Option<SensorJudge>, ExperimentError> {
+        match self.protocol.train.teacher {
+            Teacher::GroundTruth => Ok(None),
+            Teacher::Sensors => {
+                let rule = self.sensor_rule.clone().ok_or(ExperimentError::Protocol {
+                    field: "train.teacher",
+                    message: "is sensors, but the setup has no reward node rule".into(),
+                })?;
+                SensorJudge::new(rule)
+                    .map(Some)
+                    .map_err(|e| ExperimentError::Protocol {
+                        field: "train.teacher",
+                        message: format!("the reward node's rule: {e}"),
+                    })
+            }
+        }
+    }
 }
 
 /// Both phases' results.

@@ -8,7 +8,7 @@ use snn_nav_brain::BrainConfig;
 use snn_nav_experiment::checkpoint::{
     CheckpointPolicy, Checkpoints, TrainCheckpoint, run_experiment_checkpointed,
 };
-use snn_nav_experiment::{ExperimentResult, Setup, run_experiment};
+use snn_nav_experiment::{ExperimentResult, Setup, Teacher, run_experiment};
 
 /// A run that checkpoints at every episode start, and its checkpoints.
 fn checkpointed(
@@ -57,6 +57,30 @@ fn resume_from_any_checkpoint_equals_straight_through() {
         // And it checkpoints where the straight run did, the same bytes.
         assert!(later == saved[k + 1..], "checkpoints after {k} differ");
     }
+}
+
+#[test]
+fn resuming_a_run_taught_by_the_sensors_equals_straight_through() {
+    let (mut setup, cfg) = setup();
+    setup.protocol.train.sim_seconds = 150.0;
+    setup.protocol.test.episodes = 1;
+    setup.protocol.train.teacher = Teacher::Sensors;
+    setup.sensor_rule = Some(common::sensor_rule());
+    let (straight, saved) = checkpointed(&setup, &cfg, None);
+    assert!(saved.len() >= 2, "{} checkpoints", saved.len());
+    let k = saved.len() / 2;
+    let (resumed, _) = checkpointed(&setup, &cfg, Some(&saved[k]));
+    assert!(resumed == straight, "resumed from checkpoint {k} differs");
+    // The sensors did the teaching: the ground truth teaches otherwise.
+    let mut truth = setup.clone();
+    truth.protocol.train.teacher = Teacher::GroundTruth;
+    let taught = run_experiment(&truth, &mut brain(&cfg), true).unwrap();
+    assert!(taught.train.weights != straight.train.weights);
+    // A checkpoint of one teacher does not resume the other.
+    let e = run_experiment_checkpointed(&truth, &mut brain(&cfg), true, None, Some(&saved[k]))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another protocol config"), "{e}");
 }
 
 #[test]

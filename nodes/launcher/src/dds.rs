@@ -145,6 +145,14 @@ pub async fn start_with(
             "{node}:record:={file}: the launcher records both nodes into one file with --record FILE"
         );
     }
+    // Over DDS the brain hears the simulator's reward; the reward node's
+    // rule teaches only in-process so far.
+    anyhow::ensure!(
+        c.launcher.protocol.train.teacher == snn_nav_experiment::Teacher::GroundTruth,
+        "launcher:protocol.train.teacher:={:?}: snn-nav run teaches with the simulator's ground truth; \
+         the reward node's rule (sensors) teaches in `snn-nav experiment` and `snn-nav sweep`",
+        c.launcher.protocol.train.teacher
+    );
     let mut sim_p = c.sim.clone();
     sim_p.time_mode = TimeMode::Lockstep;
     sim_p.episodes.autostart = false;

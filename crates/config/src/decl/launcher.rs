@@ -25,6 +25,13 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints("!= protocol.test.scenario_seed"),
     D::new(
+        "protocol.train.teacher",
+        T::String,
+        "",
+        "Where the training reward comes from: ground_truth (the simulator's rule on true distances) or sensors (the reward node's rule on the robot's own readings, as on a real robot)",
+    )
+    .constraints("one of: ground_truth, sensors"),
+    D::new(
         "protocol.test.episodes",
         T::Integer,
         "",

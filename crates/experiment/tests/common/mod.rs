@@ -23,6 +23,7 @@ pub fn setup() -> (Setup, BrainConfig) {
     let setup = Setup {
         world: sim.deserialize_at(&["world"]).unwrap(),
         reward: sim.deserialize_at(&["reward"]).unwrap(),
+        sensor_rule: None,
         session: SessionConfig {
             control_period: 0.01,
             noise_seed: 7,
@@ -38,6 +39,7 @@ pub fn setup() -> (Setup, BrainConfig) {
             train: TrainProtocol {
                 sim_seconds: 300.0,
                 scenario_seed: 1001,
+                teacher: Default::default(),
             },
             test: TestProtocol {
                 episodes: 2,
@@ -57,4 +59,15 @@ pub fn setup() -> (Setup, BrainConfig) {
 /// A fresh brain controller (seed 1, 2 s rasters).
 pub fn brain(cfg: &BrainConfig) -> BrainController {
     BrainController::new(cfg.clone(), 1, 2.0).unwrap()
+}
+
+/// The shipped reward node's rule (the sensors' teacher).
+#[allow(dead_code)]
+pub fn sensor_rule() -> snn_nav_reward::SensorRewardConfig {
+    ParamFile::parse(shipped::REWARD, "config/reward.yaml")
+        .unwrap()
+        .node_params("/", "reward")
+        .unwrap()
+        .deserialize_at(&["rule"])
+        .unwrap()
 }
