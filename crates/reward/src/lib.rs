@@ -333,6 +333,39 @@ impl SensorRewardConfig {
     }
 }
 
+/// How the rule's reaching threshold fares on this robot's readings: a
+/// robot whose colour sensors never read `reached_intensity` on both sides
+/// is never rewarded for reaching, and only these numbers show it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ReachStats {
+    /// Readings judged.
+    pub judged: u64,
+    /// Readings in which at least one side saw the target.
+    pub seen: u64,
+    /// Rewards for reaching given.
+    pub reached: u64,
+    /// The highest smaller-side target intensity read: the reward needs
+    /// both sides at or above `reached_intensity`.
+    pub best_both: f32,
+}
+
+impl ReachStats {
+    /// A warning for the user when `judged_seconds` of readings gave no
+    /// reward for reaching although the target was in view, naming the
+    /// threshold and what the sensors read instead; `None` otherwise.
+    pub fn unreached_warning(&self, threshold: f32, judged_seconds: f64) -> Option<String> {
+        (self.reached == 0 && self.seen > 0).then(|| {
+            format!(
+                "no reward for reaching in {judged_seconds:.0} s: the target was in view in {} of {} readings, \
+                 but both colour sensors read at most {:.3} together, below rule.reached_intensity {threshold}; \
+                 if this robot's sensors cannot read that near the target, lower rule.reached_intensity \
+                 (or select its robot profile)",
+                self.seen, self.judged, self.best_both
+            )
+        })
+    }
+}
+
 /// Judges from the robot's own sensors (the reward node's view).
 #[derive(Debug, Clone)]
 pub struct SensorJudge {
@@ -341,6 +374,7 @@ pub struct SensorJudge {
     prev_intensity: Option<f64>,
     reached_latched: bool,
     collision_latched: bool,
+    stats: ReachStats,
 }
 
 impl SensorJudge {
@@ -353,7 +387,23 @@ impl SensorJudge {
             prev_intensity: None,
             reached_latched: false,
             collision_latched: false,
+            stats: ReachStats::default(),
         })
+    }
+
+    /// What the reaching threshold has met so far (kept across
+    /// [`SensorJudge::reset`]).
+    pub fn reach_stats(&self) -> ReachStats {
+        self.stats
+    }
+
+    /// Forgets the previous readings (no shaping on the next ones) and the
+    /// latched events: for a robot put somewhere else.
+    pub fn reset(&mut self) {
+        self.prev_range = None;
+        self.prev_intensity = None;
+        self.reached_latched = false;
+        self.collision_latched = false;
     }
 
     fn target_intensity(&self, s: &SensorView, side: usize) -> f64 {
@@ -381,7 +431,12 @@ impl SensorJudge {
         let both = seen
             .iter()
             .all(|&i| i >= f64::from(self.cfg.reached_intensity));
+        let st = &mut self.stats;
+        st.judged += 1;
+        st.seen += u64::from(seen.iter().any(|&i| i > 0.0));
+        st.best_both = st.best_both.max(seen[0].min(seen[1]) as f32);
         if both && !self.reached_latched {
+            st.reached += 1;
             add(
                 &mut r,
                 self.cfg.target_reached,
@@ -559,6 +614,32 @@ mod tests {
             j.judge(&view(f32::NEG_INFINITY, 0.0)).cause,
             Cause::Collision
         );
+    }
+
+    #[test]
+    fn a_threshold_never_met_is_reported() {
+        let mut j = SensorJudge::new(scfg()).unwrap();
+        // In view, one side strong, never both at 0.8.
+        for k in 0..10 {
+            let mut v = view(f32::INFINITY, 0.0);
+            v.intensity = [0.9, 0.1 + 0.05 * k as f32];
+            j.judge(&v);
+        }
+        j.judge(&view(f32::INFINITY, 0.0));
+        let st = j.reach_stats();
+        assert_eq!((st.judged, st.seen, st.reached), (11, 10, 0));
+        assert!((st.best_both - 0.55).abs() < 1e-6, "{st:?}");
+        let w = st.unreached_warning(0.8, 60.0).expect("a warning");
+        assert!(
+            w.contains("0.550") && w.contains("reached_intensity 0.8"),
+            "{w}"
+        );
+        // Met once: nothing to say; never seen: nothing to say either.
+        j.judge(&view(f32::INFINITY, 0.85));
+        assert_eq!(j.reach_stats().reached, 1);
+        assert!(j.reach_stats().unreached_warning(0.8, 60.0).is_none());
+        let fresh = SensorJudge::new(scfg()).unwrap();
+        assert!(fresh.reach_stats().unreached_warning(0.8, 60.0).is_none());
     }
 
     #[test]

@@ -20,7 +20,7 @@ use snn_nav_wire::inputs::{
 };
 use snn_nav_wire::reward::reward_message;
 use tokio::sync::mpsc;
-use tracing::info;
+use tracing::{info, warn};
 
 /// Why the node cannot run.
 #[derive(Debug, thiserror::Error)]
@@ -48,7 +48,12 @@ pub struct RewardNode {
     throttle: WarnThrottle,
     clock: Option<SimClock>,
     node: RosNode,
+    first_stamp: Option<u64>,
+    reach_warned: bool,
 }
+
+/// Seconds of readings after which a threshold never met is reported.
+const REACH_WATCH_S: f64 = 60.0;
 
 impl RewardNode {
     /// Creates the node on `ctx`; must be called inside a tokio runtime.
@@ -76,6 +81,8 @@ impl RewardNode {
             throttle: WarnThrottle::new(Duration::from_secs(1)),
             clock,
             node,
+            first_stamp: None,
+            reach_warned: false,
         })
     }
 
@@ -95,8 +102,28 @@ impl RewardNode {
             return Ok(());
         };
         let r = self.judge.judge(&sensor_view(&input));
+        self.watch_reaching(stamp);
         let msg = reward_message(stamp, &self.params.frame_id, &r);
         Ok(self.publisher.send("reward", msg)?)
+    }
+
+    /// Warns once when a minute of readings (by their stamps) gave no
+    /// reward for reaching although the target was in view: a threshold
+    /// this robot's sensors never read teaches nothing, silently.
+    fn watch_reaching(&mut self, stamp: u64) {
+        let Some(first) = self.first_stamp else {
+            self.first_stamp = Some(stamp);
+            return;
+        };
+        let seconds = stamp.saturating_sub(first) as f64 * 1e-9;
+        if self.reach_warned || seconds < REACH_WATCH_S {
+            return;
+        }
+        self.reach_warned = true;
+        let st = self.judge.reach_stats();
+        if let Some(w) = st.unreached_warning(self.params.rule.reached_intensity, seconds) {
+            warn!("{w}");
+        }
     }
 
     /// Runs until `shutdown` resolves.
