@@ -7,12 +7,16 @@
 #   1000 steps per wheel revolution, at most 1000 steps/s: 2 pi rad/s, so
 #   0.129 m/s at the rim (the documented "about 13 cm/s").
 # - body: 74 mm diameter.
-# - range sensors: the two front infrared proximity sensors of the ring of
-#   eight (prox7 front-left and prox0 front-right, about 17 deg either side
-#   of forward). They see an obstacle only up to about 6-7 cm (reflected
-#   IR), so the ranges below are short. (The e-puck2's VL53L0X
-#   time-of-flight sensor reaches 2 m but is a single, forward one: the
-#   brain needs a left and a right sensor.)
+# - range sensors: two time-of-flight modules (ST VL53L1X, 27 deg cone, 4 cm
+#   to 1.3 m in short-distance mode) of the Pi-puck extension board, which
+#   takes up to six of them around the body; this profile uses a front-left
+#   and a front-right one, at +-0.4 rad (set the yaw to how yours are
+#   mounted). Without an extension the e-puck2 has its ring of infrared
+#   proximity sensors, which see an obstacle only up to about 6-7 cm, and
+#   one forward VL53L0X (a single sensor: the brain needs a left and a
+#   right one). With the two IR sensors in front (prox7, prox0) the robot
+#   collided in 95 % of episodes, ground truth teaching or not, because
+#   0.7 s of warning at its speed is too little; see docs/experiments.md.
 # - colour: the front camera (PO8030D, about 0.84 rad = 48 deg horizontal
 #   field of view), its image read as a left half and a right half: two
 #   views from the same point, axes 0.1 rad either side of forward, each
@@ -24,8 +28,8 @@ simulator:
     robot: epuck2
     reward:
       near_obstacle:
-        distance: 0.06              # m, inside the IR range
-        gain: 20.0                  # 1/m
+        distance: 0.17              # m, the Burger's 0.4 m scaled by the speed ratio (0.085 / 0.2)
+        gain: 12.0                  # 1/m, the Burger's 5 scaled inversely
       heading_range: 1.7            # m, the arena's diagonal
     world:
       arena: { size_x: 1.2, size_y: 1.2 }                # m
@@ -34,12 +38,12 @@ simulator:
         axle_length: 0.053          # m
         footprint_radius: 0.037     # m
         max_wheel_speed: 6.283      # rad/s (1000 steps/s), 0.129 m/s at the rim
-      ultrasonic:                   # IR proximity sensors prox7 and prox0 (on the body's edge, radius 35 mm)
-        left: { x: 0.0334, y: 0.0103, yaw: 0.3 }
-        right: { x: 0.0334, y: -0.0103, yaw: -0.3 }
-        min_range: 0.002            # m
-        max_range: 0.07             # m, farther obstacles reflect too little IR
-        field_of_view: 0.5236       # rad
+      ultrasonic:                   # the Pi-puck's VL53L1X time-of-flight modules, front-left and front-right, on the body's edge
+        left: { x: 0.034, y: 0.014, yaw: 0.4 }
+        right: { x: 0.034, y: -0.014, yaw: -0.4 }
+        min_range: 0.04             # m, nearer reads -inf (REP-117)
+        max_range: 1.3              # m, short-distance mode (robust in ambient light)
+        field_of_view: 0.47         # rad (27 deg)
       colour:                       # the front camera's left and right image halves
         left: { x: 0.035, y: 0.002, yaw: 0.1 }
         right: { x: 0.035, y: -0.002, yaw: -0.1 }
@@ -65,17 +69,19 @@ brain:
       target:
         colour: [0.9, 0.1, 0.1]
         colour_tolerance: 0.2
+      # Ranges scale with the speed (0.085 / 0.2 of the Burger's), so that
+      # the drive starts as many seconds before contact.
       obstacle:
-        near: 0.01                  # m, full drive (the IR sensors' range scaled)
-        far: 0.06                   # m, no drive
+        near: 0.065                 # m, full drive
+        far: 0.34                   # m, no drive
     decoding:
       # Speeds scale with the robot; turn rates do not (steering toward a
       # bearing is the same task at any size), so max_angular and the
       # network's turn gain stay those of the default robot.
       base_speed: 0.085             # m/s, so that base_speed + a full turn stays within the wheels
       max_angular: 1.5              # rad/s
-      slow_range: 0.05              # m
-      stop_range: 0.012             # m
+      slow_range: 0.255             # m
+      stop_range: 0.085             # m
       limits:
         max_linear: 0.128           # m/s
         max_angular: 4.86           # rad/s (2 x 0.129 m/s / 53 mm)
@@ -89,10 +95,10 @@ reward:
       target_colour: { r: 0.9, g: 0.1, b: 0.1, a: 1.0 }
       colour_tolerance: 0.2
       reached_intensity: 0.62       # both image halves at or above: target within about 0.2 m, ahead
-      collision_range: 0.004        # m
+      collision_range: 0.01         # m, below the sensors' 4 cm: only a -inf (too near) reading
       near_obstacle:
-        distance: 0.04              # m
-        gain: 40.0                  # 1/m
+        distance: 0.11              # m, the Burger's 0.25 m scaled by the speed ratio
+        gain: 24.0                  # 1/m
 launcher:
   ros__parameters:
     robot: epuck2
