@@ -7,7 +7,7 @@ mod run;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use snn_nav_commands::{experiment, figures, params, probe, sweep};
+use snn_nav_commands::{experiment, figures, params, probe, sweep, transfer};
 
 /// A mobile robot that learns target attraction and obstacle avoidance with
 /// a spiking network, as ROS 2 nodes over DDS.
@@ -61,6 +61,11 @@ enum Command {
     /// (on another machine, a cluster task) and `--merge FILE...` combines
     /// the shares into the whole study's table and --json.
     Sweep(sweep::SweepArgs),
+    /// From one robot to another: for every ordered pair of robot profiles,
+    /// the network trained on A tested on B frozen, fine-tuned on B by the
+    /// reward node, learned on B from scratch, and the Braitenberg vehicle
+    /// of A, over many seeds (mean and 95 % CI).
+    Transfer(transfer::TransferArgs),
 }
 
 fn main() -> ExitCode {
@@ -82,6 +87,7 @@ fn main() -> ExitCode {
         Command::Params(args) => params::run(args, &mut std::io::stdout().lock()),
         Command::Experiment(args) => experiment::run(args, &mut std::io::stdout().lock()),
         Command::Sweep(args) => sweep::run(args, &mut std::io::stdout().lock()),
+        Command::Transfer(args) => transfer::run(args, &mut std::io::stdout().lock()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
