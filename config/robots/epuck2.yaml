@@ -11,7 +11,10 @@
 #   to 1.3 m in short-distance mode) of the Pi-puck extension board, which
 #   takes up to six of them around the body; this profile uses a front-left
 #   and a front-right one, at +-0.4 rad (set the yaw to how yours are
-#   mounted). Without an extension the e-puck2 has its ring of infrared
+#   mounted: the board's own front-side modules look about +-0.8 rad
+#   outwards, as the ARGoS Pi-puck model places them; with that layout the
+#   untrained network collided in about 31 % of episodes, against 1.4 % at
+#   +-0.4, see docs/experiments.md). Without an extension the e-puck2 has its ring of infrared
 #   proximity sensors, which see an obstacle only up to about 6-7 cm, and
 #   one forward VL53L0X (a single sensor: the brain needs a left and a
 #   right one). With the two IR sensors in front (prox7, prox0) the robot
