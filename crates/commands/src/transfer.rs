@@ -154,6 +154,12 @@ pub fn run(args: &TransferArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     );
     let robots = &args.robots;
     anyhow::ensure!(!robots.is_empty(), "--robots names no profile");
+    if let Some(p) = args.params.iter().find(|p| {
+        p.split_once(":=")
+            .is_some_and(|(k, _)| k.trim().rsplit(':').next() == Some("robot"))
+    }) {
+        anyhow::bail!("-p {p}: the robots are --robots here, every ordered pair of them");
+    }
     // Every profile and override checked before any run.
     for r in robots {
         configs(r, &args.params, 0)?;
@@ -306,6 +312,14 @@ mod tests {
             frozen.brain().config().decoding.base_speed,
             b.brain.brain.decoding.base_speed
         );
+    }
+
+    #[test]
+    fn the_robots_are_not_a_parameter_here() {
+        let mut a = args(&["epuck2"]);
+        a.params.push("robot:=rosbot2".into());
+        let e = run(&a, &mut Vec::new()).unwrap_err().to_string();
+        assert!(e.contains("--robots"), "{e}");
     }
 
     #[test]
