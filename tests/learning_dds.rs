@@ -2,21 +2,16 @@
 //! training run moves the weights the way the paper's Figure 9 shows, and a
 //! network trained beforehand reaches the target in most testing episodes.
 
+mod common;
+
 use std::collections::HashMap;
 
+use common::group_means;
 use snn_nav_brain::Phase;
 use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::dds;
 use snn_nav_session::ScenarioSource;
-
-fn means(net: &snn_nav_spiking::Network) -> HashMap<(String, String), f64> {
-    let name = |g| net.group_info(g).unwrap().name.clone();
-    net.group_mean_weights()
-        .into_iter()
-        .map(|w| ((name(w.pre), name(w.post)), w.mean))
-        .collect()
-}
 
 fn w(m: &HashMap<(String, String), f64>, pre: &str, post: &str) -> f64 {
     m[&(pre.to_owned(), post.to_owned())]
@@ -26,7 +21,7 @@ fn w(m: &HashMap<(String, String), f64>, pre: &str, post: &str) -> f64 {
 async fn short_training_moves_the_weights_as_in_figure_9() {
     let c = Configs::load(&[], &["launcher:seed:=3".to_owned()]).unwrap();
     let mut r = dds::start(&c, &dds::Placement::loopback(43)).await.unwrap();
-    let before = means(&r.brain().snapshot().await.unwrap());
+    let before = group_means(&r.brain().snapshot().await.unwrap());
     let train = &c.launcher.protocol.train;
     r.phase(
         Phase::Train,
@@ -40,7 +35,7 @@ async fn short_training_moves_the_weights_as_in_figure_9() {
     )
     .await
     .unwrap();
-    let after = means(&r.brain().snapshot().await.unwrap());
+    let after = group_means(&r.brain().snapshot().await.unwrap());
     r.stop().await.unwrap();
     assert!(before.values().all(|&v| v == 1.0), "{before:?}");
     // Target on the left drives the right motor (turn towards it), and the

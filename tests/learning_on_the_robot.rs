@@ -7,12 +7,9 @@
 
 mod common;
 
-use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use common::{client_node, context};
-use futures::StreamExt;
+use common::{client_node, collect, context, group_means};
 use snn_nav_brain_node::BrainNode;
 use snn_nav_config::{BrainParams, RewardParams, SimulatorParams};
 use snn_nav_msgs::RosMessage;
@@ -26,31 +23,6 @@ use snn_nav_simulator_node::{Control, SimulatorNode};
 const DOMAIN: u16 = 196;
 /// Simulated seconds per wall second.
 const FACTOR: f64 = 4.0;
-
-fn collect<T>(sub: ros2_client::Subscription<T>) -> Arc<Mutex<Vec<T>>>
-where
-    T: serde::de::DeserializeOwned + Send + Sync + 'static,
-{
-    let got = Arc::new(Mutex::new(Vec::new()));
-    let g = got.clone();
-    tokio::spawn(async move {
-        let mut s = Box::pin(sub.async_stream());
-        while let Some(r) = s.next().await {
-            if let Ok((m, _)) = r {
-                g.lock().unwrap().push(m);
-            }
-        }
-    });
-    got
-}
-
-fn means(net: &snn_nav_spiking::Network) -> HashMap<(String, String), f64> {
-    let name = |g| net.group_info(g).unwrap().name.clone();
-    net.group_mean_weights()
-        .into_iter()
-        .map(|w| ((name(w.pre), name(w.post)), w.mean))
-        .collect()
-}
 
 fn params(extra: &[String]) -> Vec<String> {
     let mut o: Vec<String> = ["robot:=epuck2", "time_mode:=realtime", "use_sim_time:=true"]
@@ -129,7 +101,7 @@ async fn a_brain_learns_from_the_reward_node_alone_and_a_second_one_loads_it_fro
         BrainNode::new(&learner_ctx, "/", "brain", vec![], learner_p.clone()).unwrap();
     // What it starts from: the fresh network of its parameters and seed.
     let fresh = snn_nav_brain::Brain::new(learner_p.brain.clone(), learner_p.node.seed).unwrap();
-    let initial = means(fresh.network());
+    let initial = group_means(fresh.network());
     let learner_task = tokio::spawn(learner.run());
 
     // Until it drives, then about 60 simulated seconds of learning.
@@ -139,7 +111,7 @@ async fn a_brain_learns_from_the_reward_node_alone_and_a_second_one_loads_it_fro
         tokio::time::sleep(Duration::from_millis(20)).await;
     }
     tokio::time::sleep(Duration::from_secs_f64(60.0 / FACTOR)).await;
-    let learnt = means(&learner_h.snapshot().await.unwrap());
+    let learnt = group_means(&learner_h.snapshot().await.unwrap());
     assert!(learner_h.shutdown());
     learner_task.await.unwrap().unwrap();
 
@@ -173,13 +145,13 @@ async fn a_brain_learns_from_the_reward_node_alone_and_a_second_one_loads_it_fro
     let test_ctx = context(DOMAIN);
     let (tester, tester_h) = BrainNode::new(&test_ctx, "/", "brain", vec![], test_p).unwrap();
     let tester_task = tokio::spawn(tester.run());
-    let loaded = means(&tester_h.snapshot().await.unwrap());
+    let loaded = group_means(&tester_h.snapshot().await.unwrap());
     let saved = snn_nav_brain_node::state::load_state(&state, &learner_p).unwrap();
-    assert_eq!(loaded, means(&saved));
+    assert_eq!(loaded, group_means(&saved));
     let from = cmds.lock().unwrap().len();
     let episodes_from = episodes.lock().unwrap().len();
     tokio::time::sleep(Duration::from_secs_f64(40.0 / FACTOR)).await;
-    let frozen = means(&tester_h.snapshot().await.unwrap());
+    let frozen = group_means(&tester_h.snapshot().await.unwrap());
     assert!(tester_h.shutdown());
     tester_task.await.unwrap().unwrap();
     sim_h.send(Control::Shutdown);

@@ -5,11 +5,9 @@
 
 mod common;
 
-use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use common::{client_node, context};
-use futures::StreamExt;
+use common::{client_node, collect, context};
 use snn_nav_brain_node::BrainNode;
 use snn_nav_config::{BrainParams, SimulatorParams};
 use snn_nav_msgs::RosMessage;
@@ -20,23 +18,6 @@ use snn_nav_ros::qos;
 use snn_nav_simulator_node::{Control, SimulatorNode};
 
 const DOMAIN: u16 = 195;
-
-fn count<T>(sub: ros2_client::Subscription<T>) -> Arc<Mutex<Vec<T>>>
-where
-    T: serde::de::DeserializeOwned + Send + Sync + 'static,
-{
-    let got = Arc::new(Mutex::new(Vec::new()));
-    let g = got.clone();
-    tokio::spawn(async move {
-        let mut s = Box::pin(sub.async_stream());
-        while let Some(r) = s.next().await {
-            if let Ok((m, _)) = r {
-                g.lock().unwrap().push(m);
-            }
-        }
-    });
-    got
-}
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_brain_drives_a_robot_whose_sensors_come_at_10_hz() {
@@ -61,15 +42,15 @@ async fn a_brain_drives_a_robot_whose_sensors_come_at_10_hz() {
     .unwrap();
     let watch_ctx = context(DOMAIN);
     let mut w = client_node(&watch_ctx, "/", "watcher");
-    let us = count(
+    let us = collect(
         w.subscription::<Range>("ultrasonic/left", Range::type_name(), qos::sensor_data())
             .unwrap(),
     );
-    let odom = count(
+    let odom = collect(
         w.subscription::<Odometry>("odom", Odometry::type_name(), qos::sensor_data())
             .unwrap(),
     );
-    let cmds = count(
+    let cmds = collect(
         w.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())
             .unwrap(),
     );

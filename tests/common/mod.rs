@@ -4,6 +4,8 @@
 
 pub mod fastdds_peer;
 
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use ros2_client::{Context, NodeOptions};
@@ -19,6 +21,35 @@ pub fn context(domain: u16) -> Context {
 /// A plain node for a test client.
 pub fn client_node(ctx: &Context, ns: &str, name: &str) -> RosNode {
     RosNode::new(ctx, ns, name, vec![], NodeOptions::new()).expect("test client node")
+}
+
+/// Every message `sub` delivers from now on, in arrival order (messages
+/// that fail to decode are skipped), gathered by a task of its own.
+pub fn collect<T>(sub: ros2_client::Subscription<T>) -> Arc<Mutex<Vec<T>>>
+where
+    T: serde::de::DeserializeOwned + Send + Sync + 'static,
+{
+    use futures::StreamExt;
+    let got = Arc::new(Mutex::new(Vec::new()));
+    let g = got.clone();
+    tokio::spawn(async move {
+        let mut s = Box::pin(sub.async_stream());
+        while let Some(r) = s.next().await {
+            if let Ok((m, _)) = r {
+                g.lock().unwrap().push(m);
+            }
+        }
+    });
+    got
+}
+
+/// The network's group mean weights by (pre, post) group name.
+pub fn group_means(net: &snn_nav_spiking::Network) -> HashMap<(String, String), f64> {
+    let name = |g| net.group_info(g).unwrap().name.clone();
+    net.group_mean_weights()
+        .into_iter()
+        .map(|w| ((name(w.pre), name(w.post)), w.mean))
+        .collect()
 }
 
 /// Polls `f` every 5 ms until it returns `Some`, or panics after `limit`

@@ -225,12 +225,13 @@ fn print_table(
             .iter()
             .map(|r| {
                 let m = |f: fn(&Rates) -> f64| MeanCi::of(r.iter().map(f));
+                let (reached, collided) = (m(|x| 100.0 * x.reached), m(|x| 100.0 * x.collided));
                 format!(
                     "{:.1} ± {:.1} / {:.1} ± {:.1}",
-                    m(|x| 100.0 * x.reached).mean,
-                    ci(m(|x| 100.0 * x.reached)),
-                    m(|x| 100.0 * x.collided).mean,
-                    ci(m(|x| 100.0 * x.collided)),
+                    reached.mean,
+                    ci(reached),
+                    collided.mean,
+                    ci(collided),
                 )
             })
             .collect();
