@@ -10,11 +10,18 @@
 //! realtime_factor` measures pinned against spread; the figures are in
 //! the README's benchmark table).
 //!
-//! A thread inherits the affinity of the thread that creates it, so
-//! [`pin_to_one_cpu`] is called before the runtime and the DDS
-//! participants (and their threads) exist; dropping the guard gives the
-//! calling thread its previous CPUs back (threads created in between keep
-//! the one CPU).
+//! The pinned threads also run under `SCHED_BATCH`: the woken thread of a
+//! hand-off then waits for the waker to block instead of preempting it,
+//! so a node publishes its whole period (seven samples from the
+//! simulator) before its DDS thread sends them, instead of switching back
+//! and forth per sample. It needs no privilege and changes nothing else
+//! (same nice level, same CPU share).
+//!
+//! A thread inherits the affinity and the policy of the thread that
+//! creates it, so [`pin_to_one_cpu`] is called before the runtime and the
+//! DDS participants (and their threads) exist; dropping the guard gives
+//! the calling thread its previous CPUs and policy back (threads created in
+//! between keep the one CPU and the batch policy).
 
 use std::io;
 
@@ -23,6 +30,9 @@ use std::io;
 pub struct Pinned {
     #[cfg(target_os = "linux")]
     previous: nix::sched::CpuSet,
+    /// The calling thread's scheduling policy before (`None`: unchanged).
+    #[cfg(target_os = "linux")]
+    policy: Option<libc::c_int>,
     /// The CPU the thread was pinned to (`None`: left as it was).
     cpu: Option<usize>,
 }
@@ -57,8 +67,33 @@ pub fn pin_to_one_cpu() -> io::Result<Pinned> {
     sched_setaffinity(me, &one).map_err(io::Error::from)?;
     Ok(Pinned {
         previous,
+        policy: set_policy(libc::SCHED_BATCH),
         cpu: Some(cpu),
     })
+}
+
+/// Sets the calling thread's scheduling policy (priority 0) and returns
+/// the previous one; `None` (nothing changed) where it fails: the policy is
+/// a speed-up, not a requirement.
+#[cfg(target_os = "linux")]
+fn set_policy(policy: libc::c_int) -> Option<libc::c_int> {
+    // SAFETY: plain system calls on the calling thread (pid 0), with a
+    // parameter struct that lives across the call.
+    let previous = unsafe { libc::sched_getscheduler(0) };
+    if previous < 0 {
+        return None;
+    }
+    let param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: as above.
+    let done = unsafe { libc::sched_setscheduler(0, policy, &param) };
+    (done == 0).then_some(previous)
+}
+
+/// The calling thread's scheduling policy.
+#[cfg(all(test, target_os = "linux"))]
+fn policy() -> libc::c_int {
+    // SAFETY: a plain system call on the calling thread.
+    unsafe { libc::sched_getscheduler(0) }
 }
 
 /// Pins the calling thread to one CPU (a no-op outside Linux).
@@ -98,6 +133,9 @@ impl Drop for Pinned {
     fn drop(&mut self) {
         // Best effort: failing to widen again only costs speed.
         let _ = nix::sched::sched_setaffinity(nix::unistd::Pid::from_raw(0), &self.previous);
+        if let Some(p) = self.policy {
+            set_policy(p);
+        }
     }
 }
 
@@ -115,19 +153,24 @@ mod tests {
     }
 
     #[test]
-    fn pins_new_threads_to_one_cpu_and_restores_the_caller() {
+    fn pins_new_threads_to_one_cpu_in_batch_and_restores_the_caller() {
         // Affinity is per thread: a thread of its own leaves the test
         // harness's threads alone.
         std::thread::spawn(|| {
             let before = cpus();
+            let before_policy = policy();
             let pinned = pin_to_one_cpu().unwrap();
             let cpu = pinned.cpu().unwrap();
             assert!(before.contains(&cpu));
             assert_eq!(cpus(), vec![cpu]);
             let child = std::thread::spawn(cpus).join().unwrap();
             assert_eq!(child, vec![cpu], "a new thread inherits the one CPU");
+            assert_eq!(policy(), libc::SCHED_BATCH);
+            let child = std::thread::spawn(policy).join().unwrap();
+            assert_eq!(child, libc::SCHED_BATCH, "a new thread inherits the policy");
             drop(pinned);
             assert_eq!(cpus(), before);
+            assert_eq!(policy(), before_policy);
         })
         .join()
         .unwrap();
