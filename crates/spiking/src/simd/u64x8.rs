@@ -319,10 +319,17 @@ mod x86 {
         }
         #[inline(always)]
         fn lt_lookup<const N: usize>(self, idx: Index<Self, N>, table: &[u32; N]) -> u16 {
+            // Scalar loads rather than a gather: on the AMD cores this runs
+            // on, a 16-element gather costs more than 16 loads.
+            let mut ix = [0u32; 16];
+            let mut t = [0u32; 16];
             unsafe {
-                let t = _mm512_i32gather_epi32::<4>(idx.0.0, table.as_ptr() as *const i32);
-                _mm512_cmplt_epi32_mask(self.0, t)
+                _mm512_storeu_si512(ix.as_mut_ptr() as *mut _, idx.0.0);
             }
+            for s in 0..16 {
+                t[s] = table[ix[s] as usize];
+            }
+            unsafe { _mm512_cmplt_epi32_mask(self.0, _mm512_loadu_si512(t.as_ptr() as *const _)) }
         }
         #[inline(always)]
         fn scale_lookup<const N: usize>(
@@ -331,12 +338,19 @@ mod x86 {
             table: &[f64; N],
             out: &mut [f64; 16],
         ) {
+            let mut ix = [0u32; 16];
+            let mut t = [0f64; 16];
             unsafe {
-                let (x, i) = (self.0, idx.0.0);
+                _mm512_storeu_si512(ix.as_mut_ptr() as *mut _, idx.0.0);
+            }
+            for s in 0..16 {
+                t[s] = table[ix[s] as usize];
+            }
+            unsafe {
+                let x = self.0;
                 let (x_lo, x_hi) = (_mm512_castsi512_si256(x), _mm512_extracti64x4_epi64::<1>(x));
-                let (i_lo, i_hi) = (_mm512_castsi512_si256(i), _mm512_extracti64x4_epi64::<1>(i));
-                let t_lo = _mm512_i32gather_pd::<8>(i_lo, table.as_ptr());
-                let t_hi = _mm512_i32gather_pd::<8>(i_hi, table.as_ptr());
+                let t_lo = _mm512_loadu_pd(t.as_ptr());
+                let t_hi = _mm512_loadu_pd(t.as_ptr().add(8));
                 let p = out.as_mut_ptr();
                 _mm512_storeu_pd(p, _mm512_mul_pd(_mm512_cvtepi32_pd(x_lo), t_lo));
                 _mm512_storeu_pd(p.add(8), _mm512_mul_pd(_mm512_cvtepi32_pd(x_hi), t_hi));
