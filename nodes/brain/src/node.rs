@@ -45,7 +45,7 @@ use snn_nav_ros::clock::SimClock;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
 use snn_nav_ros::params::ParamHandle;
-use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::reader::Readers;
 use snn_nav_ros::{Pub, PublishExt, RosNode, Tap, WarnThrottle, qos, warn_throttled};
 use snn_nav_spiking::Network;
 use snn_nav_wire::commands::{twist, twist_stamped};
@@ -293,16 +293,23 @@ impl BrainNode {
         // Rewards have a queue of their own, so that a flood of them cannot
         // crowd out the sensors.
         let (reward_tx, rewards) = mpsc::channel(4096);
-        subscribe_sensors(&mut node, &tx, &params.node.sensor_qos, |r| match r {
-            Ok(p) => In::Part {
-                stamp: p.stamp,
-                slot: p.slot,
-                part: Part::Sensor(p.reading),
+        let mut readers = Readers::new();
+        subscribe_sensors(
+            &mut node,
+            &mut readers,
+            &tx,
+            &params.node.sensor_qos,
+            |r| match r {
+                Ok(p) => In::Part {
+                    stamp: p.stamp,
+                    slot: p.slot,
+                    part: Part::Sensor(p.reading),
+                },
+                Err(d) => In::Bad(d),
             },
-            Err(d) => In::Bad(d),
-        })?;
+        )?;
         let sub = node.subscription::<Reward>("reward", Reward::type_name(), qos::reliable())?;
-        spawn_reader(sub, reward_tx, |r: Result<Reward, String>| {
+        readers.add(sub, reward_tx, |r: Result<Reward, String>| {
             match r.map_err(|e| format!("undecodable: {e}")).and_then(|m| {
                 reward_value(&m).map(|(value, cause)| (stamp_ns(&m.header), value, cause))
             }) {
@@ -319,13 +326,14 @@ impl BrainNode {
         });
         let sub =
             node.subscription::<RosString>("~/phase", RosString::type_name(), qos::reliable())?;
-        spawn_reader(sub, tx, |r: Result<RosString, String>| match r {
+        readers.add(sub, tx, |r: Result<RosString, String>| match r {
             Ok(m) => In::Phase(m.data),
             Err(e) => In::Bad(Dropped {
                 topic: "~/phase",
                 why: format!("undecodable: {e}"),
             }),
         });
+        readers.spawn();
 
         let mut pubs = Pubs {
             cmd: match params.node.cmd_vel_type {

@@ -28,7 +28,7 @@ use snn_nav_msgs::nav_msgs::Odometry;
 use snn_nav_record::{RecordOptions, RecordSummary, Recorder};
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::names::fully_qualified;
-use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::reader::Readers;
 use snn_nav_ros::security::{self, SecurityOptions};
 use snn_nav_ros::{DdsScope, RosNode, dds, qos};
 use snn_nav_session::ScenarioSource;
@@ -214,9 +214,10 @@ pub async fn start_with(
     let (tx, mut rx) = mpsc::channel::<Msg>(65_536);
     let events =
         me.subscription::<EpisodeEvent>("episode", EpisodeEvent::type_name(), qos::events())?;
-    spawn_reader(events, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Event));
+    let mut readers = Readers::new();
+    readers.add(events, tx.clone(), |r| r.map_or_else(Msg::Bad, Msg::Event));
     let odom = me.subscription::<Odometry>("odom", Odometry::type_name(), qos::sensor_data())?;
-    spawn_reader(odom, tx.clone(), |r: Result<Odometry, String>| match r {
+    readers.add(odom, tx.clone(), |r: Result<Odometry, String>| match r {
         Ok(o) => Msg::Odom(stamp(&o.header), planar_pose(&o)),
         Err(e) => Msg::Bad(e),
     });
@@ -225,7 +226,8 @@ pub async fn start_with(
         GroupWeights::type_name(),
         qos::reliable(),
     )?;
-    spawn_reader(weights, tx, |r| r.map_or_else(Msg::Bad, Msg::Weights));
+    readers.add(weights, tx, |r| r.map_or_else(Msg::Bad, Msg::Weights));
+    readers.spawn();
     let heard = Arc::new(Mutex::new(Heard::default()));
     let h = heard.clone();
     let every = u64::from(c.launcher.protocol.record.trajectory_every.max(1));

@@ -12,6 +12,7 @@ use snn_nav_reward::{RewardConfigError, SensorJudge};
 use snn_nav_ros::clock::SimClock;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
+use snn_nav_ros::reader::Readers;
 use snn_nav_ros::{Pub, PublishExt, RosNode, WarnThrottle, qos, warn_throttled};
 use snn_nav_wire::FrameAssembler;
 use snn_nav_wire::assemble::all_parts;
@@ -67,7 +68,9 @@ impl RewardNode {
         let judge = SensorJudge::new(params.rule.clone()).map_err(RewardNodeError::Rule)?;
         let mut node = RosNode::new(ctx, namespace, name, remaps, NodeOptions::new())?;
         let (tx, incoming) = mpsc::channel(1024);
-        subscribe_sensors(&mut node, &tx, &params.sensor_qos, |r| r)?;
+        let mut readers = Readers::new();
+        subscribe_sensors(&mut node, &mut readers, &tx, &params.sensor_qos, |r| r)?;
+        readers.spawn();
         let publisher = node.publisher("reward", Reward::type_name(), qos::reliable())?;
         let clock = params
             .use_sim_time

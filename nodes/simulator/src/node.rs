@@ -28,7 +28,7 @@ use snn_nav_msgs::sensor_msgs::{Range, RangeHumble};
 use snn_nav_msgs::std_msgs::Float64MultiArray;
 use snn_nav_ros::names::RemapRule;
 use snn_nav_ros::node::NodeError;
-use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::reader::Readers;
 use snn_nav_ros::{Pub, PublishExt, RosNode, Tap, WarnThrottle, qos, warn_throttled};
 use snn_nav_session::{Command, Event, Frame, ScenarioSource, Session, SessionError};
 use snn_nav_wire::commands::{self, BadCommand};
@@ -284,11 +284,12 @@ impl SimulatorNode {
         };
 
         let (tx, incoming) = mpsc::channel(1024);
+        let mut readers = Readers::new();
         match params.cmd_vel_type {
             CmdVelType::Twist => {
                 let sub =
                     node.subscription::<Twist>("cmd_vel", Twist::type_name(), qos::reliable())?;
-                spawn_reader(sub, tx.clone(), |r| {
+                readers.add(sub, tx.clone(), |r| {
                     decode_command("cmd_vel", r, |t: Twist| commands::twist_command(&t))
                 });
             }
@@ -298,7 +299,7 @@ impl SimulatorNode {
                     TwistStamped::type_name(),
                     qos::reliable(),
                 )?;
-                spawn_reader(sub, tx.clone(), |r| {
+                readers.add(sub, tx.clone(), |r| {
                     decode_command("cmd_vel", r, |t: TwistStamped| {
                         commands::twist_command(&t.twist)
                     })
@@ -310,11 +311,12 @@ impl SimulatorNode {
             Float64MultiArray::type_name(),
             qos::reliable(),
         )?;
-        spawn_reader(sub, tx, |r| {
+        readers.add(sub, tx, |r| {
             decode_command("wheel_commands", r, |a: Float64MultiArray| {
                 commands::wheels_command(&a)
             })
         });
+        readers.spawn();
 
         let ep = &params.episodes;
         let source = if ep.scenario_file.is_empty() {

@@ -9,7 +9,7 @@ use snn_nav_msgs::msg::ColourReading;
 use snn_nav_msgs::sensor_msgs::Range;
 use snn_nav_reward::SensorView;
 use snn_nav_ros::node::NodeError;
-use snn_nav_ros::reader::spawn_reader;
+use snn_nav_ros::reader::Readers;
 use snn_nav_ros::{RosNode, qos};
 use tokio::sync::mpsc;
 
@@ -52,12 +52,14 @@ pub fn sensor_qos(q: &SensorQos) -> ros2_client::QosProfile {
     qos::sensor_data_with(q.reliability == Reliability::Reliable, depth)
 }
 
-/// Subscribes `node` to the four sensor topics with `qos`; every message
-/// becomes `wrap(Ok(part))` or `wrap(Err(dropped))` on `tx` (a full queue
-/// drops it rather than stall DDS). `Range` is read in the Jazzy and the
-/// Humble layout. Must be called inside a tokio runtime.
+/// Subscribes `node` to the four sensor topics with `qos`, their readers
+/// added to `readers` (the node's reader task); every message becomes
+/// `wrap(Ok(part))` or `wrap(Err(dropped))` on `tx` (a full queue drops it
+/// rather than stall DDS). `Range` is read in the Jazzy and the Humble
+/// layout.
 pub fn subscribe_sensors<M, F>(
     node: &mut RosNode,
+    readers: &mut Readers,
     tx: &mpsc::Sender<M>,
     qos: &SensorQos,
     wrap: F,
@@ -70,7 +72,7 @@ where
     for (slot, &topic) in SENSOR_TOPICS.iter().enumerate().take(2) {
         let sub = node.subscription::<Range>(topic, Range::type_name(), qos.clone())?;
         let wrap = wrap.clone();
-        spawn_reader(sub, tx.clone(), move |r: Result<Range, String>| {
+        readers.add(sub, tx.clone(), move |r: Result<Range, String>| {
             wrap(
                 checked(topic, r, |m| {
                     range_reading(&m).map(|x| (stamp_ns(&m.header), Reading::Range(x)))
@@ -87,7 +89,7 @@ where
         let sub =
             node.subscription::<ColourReading>(topic, ColourReading::type_name(), qos.clone())?;
         let wrap = wrap.clone();
-        spawn_reader(sub, tx.clone(), move |r: Result<ColourReading, String>| {
+        readers.add(sub, tx.clone(), move |r: Result<ColourReading, String>| {
             wrap(
                 checked(topic, r, |m| {
                     colour_sample(&m).map(|c| (stamp_ns(&m.header), Reading::Colour(c)))
