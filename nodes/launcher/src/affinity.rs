@@ -25,7 +25,8 @@
 
 use std::io;
 
-/// Restores the calling thread's previous CPU set when dropped.
+/// Restores the calling thread's previous CPU set and scheduling policy
+/// when dropped.
 #[derive(Debug)]
 pub struct Pinned {
     #[cfg(target_os = "linux")]
@@ -47,8 +48,9 @@ impl Pinned {
 
 /// Pins the calling thread (and every thread it creates from now on) to
 /// one CPU of its current set: the one it is running on, so that
-/// concurrent runs spread over the machine as the scheduler placed them.
-/// A no-op outside Linux.
+/// concurrent runs spread over the machine as the scheduler placed them;
+/// and puts it under `SCHED_BATCH` where the kernel allows (see the module
+/// documentation). A no-op outside Linux.
 #[cfg(target_os = "linux")]
 pub fn pin_to_one_cpu() -> io::Result<Pinned> {
     use nix::sched::{CpuSet, sched_getaffinity, sched_getcpu, sched_setaffinity};
