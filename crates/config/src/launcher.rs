@@ -139,6 +139,21 @@ fn split_overrides(overrides: &[String]) -> Result<[Vec<String>; 4], ConfigError
     Ok(out)
 }
 
+/// Node `node`'s parameters: shipped defaults, the sections of `files` for
+/// it, then its `overrides`; checked.
+fn node_section<N: NodeParams>(
+    files: &[ParamFile],
+    node: &str,
+    overrides: &[String],
+) -> Result<N, ConfigError> {
+    let own: Vec<ParamFile> = files
+        .iter()
+        .filter(|f| f.has_node("/", node))
+        .cloned()
+        .collect();
+    load::typed(&load::tree::<N>("/", node, &own, overrides)?)
+}
+
 impl Configs {
     /// Shipped defaults, then the robot profile (`robot:=NAME`, see
     /// [`crate::robot`]), then `files` (each holds sections for any of the
@@ -163,37 +178,10 @@ impl Configs {
                 ),
             ));
         }
-        let with = |node: &str| -> Vec<ParamFile> {
-            files
-                .iter()
-                .filter(|f| f.has_node("/", node))
-                .cloned()
-                .collect()
-        };
-        let sim: SimulatorParams = load::typed(&load::tree::<SimulatorParams>(
-            "/",
-            "simulator",
-            &with("simulator"),
-            &sim_o,
-        )?)?;
-        let brain: BrainParams = load::typed(&load::tree::<BrainParams>(
-            "/",
-            "brain",
-            &with("brain"),
-            &brain_o,
-        )?)?;
-        let reward: RewardParams = load::typed(&load::tree::<RewardParams>(
-            "/",
-            "reward",
-            &with("reward"),
-            &reward_o,
-        )?)?;
-        let launcher: LauncherParams = load::typed(&load::tree::<LauncherParams>(
-            "/",
-            "launcher",
-            &with("launcher"),
-            &launcher_o,
-        )?)?;
+        let sim: SimulatorParams = node_section(files, "simulator", &sim_o)?;
+        let brain: BrainParams = node_section(files, "brain", &brain_o)?;
+        let reward: RewardParams = node_section(files, "reward", &reward_o)?;
+        let launcher: LauncherParams = node_section(files, "launcher", &launcher_o)?;
         let mut c = Self {
             sim,
             brain,
