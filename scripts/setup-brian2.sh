@@ -13,45 +13,22 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+source scripts/pinned-venv.sh
+
 PYTHON="${PYTHON:-python3}"
-VENV=.venv-brian2
+command -v "$PYTHON" >/dev/null 2>&1 || {
+  echo "setup-brian2.sh: error: '$PYTHON' not found; install Python 3.10+ (or set PYTHON=...)" >&2
+  exit 1
+}
+
 # Pins: the README's Brian2 figures were measured with these. numpy stays
 # below 2.4, which removed ndarray.ptp: Brian2 2.9.0 fails to import with it.
 PINS=(brian2==2.9.0 numpy==2.3.5)
 
-die() {
-  echo "setup-brian2.sh: error: $*" >&2
+command -v "${CXX:-g++}" >/dev/null 2>&1 || {
+  echo "setup-brian2.sh: error: '${CXX:-g++}' not found; Brian2's C++ standalone mode needs a C++ compiler (on Debian/Ubuntu: apt-get install g++)" >&2
   exit 1
 }
-
-command -v "$PYTHON" >/dev/null 2>&1 || die "'$PYTHON' not found; install Python 3.10+ (or set PYTHON=...)"
-command -v "${CXX:-g++}" >/dev/null 2>&1 ||
-  die "'${CXX:-g++}' not found; Brian2's C++ standalone mode needs a C++ compiler (on Debian/Ubuntu: apt-get install g++)"
-
-# Fast path: everything pinned is already there.
-if [[ -x $VENV/bin/python ]] && $VENV/bin/python - "${PINS[@]}" <<'PY' 2>/dev/null
-import sys
-from importlib.metadata import version
-for pin in sys.argv[1:]:
-    name, want = pin.split("==")
-    if version(name) != want:
-        sys.exit(1)
-import brian2  # numpy, sympy and cython must load too
-PY
-then
-  exit 0
-fi
-
-if [[ ! -x $VENV/bin/python ]]; then
-  echo "setup-brian2.sh: creating $VENV with $("$PYTHON" --version 2>&1)" >&2
-  "$PYTHON" -m venv "$VENV" || die "'$PYTHON -m venv $VENV' failed (on Debian/Ubuntu: apt-get install python3-venv)"
-fi
-
-echo "setup-brian2.sh: installing ${PINS[*]} into $VENV" >&2
-if ! $VENV/bin/python -m pip install --disable-pip-version-check --quiet "${PINS[@]}"; then
-  die "pip could not install ${PINS[*]} into $VENV (no access to PyPI? no wheel for this Python/platform?).
-scripts/brian2_peer.py needs it; fix the above and rerun scripts/setup-brian2.sh."
-fi
-
-$VENV/bin/python -c 'import brian2' || die "brian2 was installed but does not import; see the error above"
-echo "setup-brian2.sh: $VENV ready ($($VENV/bin/python -c 'from importlib.metadata import version; print("brian2", version("brian2"))'))" >&2
+pinned_venv setup-brian2.sh .venv-brian2 brian2 \
+  'brian2' \
+  brian2 "scripts/brian2_peer.py needs it" "${PINS[@]}"
