@@ -16,9 +16,14 @@
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::dds;
+
+// The benchmarks' trimmed configs: the same run as the bench's.
+#[path = "../benches/common/mod.rs"]
+#[allow(dead_code)]
+mod common;
+use common::training_only;
 
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
@@ -33,12 +38,7 @@ fn main() -> anyhow::Result<()> {
         Some("in-process") => true,
         Some(other) => bail!("unknown argument {other:?} (expected `in-process`)"),
     };
-    let overrides = [
-        format!("launcher:protocol.train.sim_seconds:={seconds}"),
-        "launcher:protocol.test.episodes:=0".to_owned(),
-        "launcher:protocol.record.raster_seconds:=0.0".to_owned(),
-    ];
-    let c = Configs::load(&[], &overrides)?;
+    let c = training_only(seconds);
     let t0 = Instant::now();
     let sim_seconds = if in_process {
         let mut brain = BrainController::new(c.brain.brain.clone(), c.launcher.seed, 0.0)?;
