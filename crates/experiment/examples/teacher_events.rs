@@ -9,7 +9,9 @@
 //! the same readings. It prints, per cause of that rule, how often it fired
 //! and what it summed to; the reward the brain got, split by sign and by
 //! whether the target was in view; the target intensities (smaller side)
-//! at each reward for reaching; and the group weights at the end.
+//! at each reward for reaching; the group weights at the end, and how much
+//! of their change came in the periods with the target in view and how
+//! much out of it.
 
 use snn_nav_brain::{Action, Phase, SensorInput};
 use snn_nav_config::launcher::Configs;
@@ -32,9 +34,56 @@ struct Tally {
     training: bool,
     /// Training periods with the target seen by no side, one side, both.
     views: [u64; 3],
+    /// The group mean weights before this period's step, and their summed
+    /// change over the periods with the target in view (0) and out of it (1).
+    last: Option<snn_nav_experiment::GroupMeans>,
+    drift: [Vec<f64>; 2],
+    /// Summed target intensity over the readings that saw it, and their count.
+    intensity: (f64, u64),
+    /// Periods since the target came into view (0 while out of view).
+    in_view: u32,
+    /// Per bin of time in view: summed dopamine x mean target eligibility,
+    /// summed dopamine, summed eligibility, periods.
+    bins: [[f64; 4]; 5],
 }
 
 impl Tally {
+    /// The mean eligibility of the synapses from the two target groups
+    /// (every projection out of them).
+    fn target_eligibility(&self) -> f64 {
+        let brain = self.inner.brain();
+        let net = brain.network();
+        let names = &brain.config().groups;
+        let rows: Vec<_> = [&names.target_left, &names.target_right]
+            .map(|n| {
+                net.group(n)
+                    .and_then(|g| net.group_info(g))
+                    .expect("the target groups")
+            })
+            .into_iter()
+            .collect();
+        let (mut sum, mut count) = (0.0, 0usize);
+        for (name, pc) in &net.config().projections {
+            let Some(pre) = net.population(&pc.pre) else {
+                continue;
+            };
+            let n_post = net
+                .population_info(net.population(&pc.post).expect("post"))
+                .expect("post")
+                .1;
+            let e = net
+                .eligibility(net.projection(name).expect("the projection"))
+                .expect("eligibility");
+            for g in rows.iter().filter(|g| g.population == pre) {
+                for i in g.range() {
+                    sum += e[i * n_post..][..n_post].iter().sum::<f64>();
+                    count += n_post;
+                }
+            }
+        }
+        sum / count.max(1) as f64
+    }
+
     fn seen(&self, input: &SensorInput) -> [f32; 2] {
         input.colour.map(|c| {
             let close = (c.r - self.target[0]).abs() <= self.tolerance
@@ -77,6 +126,10 @@ impl Controller for Tally {
                 }
             }
             let seen = self.seen(input);
+            for i in seen.into_iter().filter(|&i| i > 0.0) {
+                self.intensity.0 += f64::from(i);
+                self.intensity.1 += 1;
+            }
             self.views[usize::from(seen[0] > 0.0) + usize::from(seen[1] > 0.0)] += 1;
             let row = usize::from(seen[0] <= 0.0 && seen[1] <= 0.0);
             let col = usize::from(reward < 0.0);
@@ -96,7 +149,38 @@ impl Controller for Tally {
                 self.reach_recent.push((m, sum));
             }
         }
-        self.inner.act(input, reward, target_reached)
+        let action = self.inner.act(input, reward, target_reached)?;
+        if self.training {
+            let seen = self.seen(input);
+            let row = usize::from(seen[0] <= 0.0 && seen[1] <= 0.0);
+            let now = self.inner.group_weights();
+            if let (Some(before), Some(now)) = (&self.last, &now) {
+                let d = &mut self.drift[row];
+                d.resize(now.len(), 0.0);
+                for (k, (b, n)) in before.iter().zip(now).enumerate() {
+                    d[k] += n.2 - b.2;
+                }
+            }
+            self.last = now;
+            self.in_view = if row == 0 { self.in_view + 1 } else { 0 };
+            if self.in_view > 0 {
+                let m = self.target_eligibility();
+                let da = self.inner.brain().network().dopamine();
+                let bin = match self.in_view {
+                    1..=5 => 0,
+                    6..=20 => 1,
+                    21..=50 => 2,
+                    51..=100 => 3,
+                    _ => 4,
+                };
+                let b = &mut self.bins[bin];
+                b[0] += da * m;
+                b[1] += da;
+                b[2] += m;
+                b[3] += 1.0;
+            }
+        }
+        Ok(action)
     }
     fn hold_periods(&self) -> u32 {
         self.inner.hold_periods()
@@ -128,6 +212,11 @@ fn main() {
         recent: Default::default(),
         training: false,
         views: [0; 3],
+        last: None,
+        drift: [Vec::new(), Vec::new()],
+        intensity: (0.0, 0),
+        in_view: 0,
+        bins: [[0.0; 4]; 5],
     };
     let r = run_experiment(&setup, &mut t, true).unwrap();
     let rates = |p: &snn_nav_experiment::PhaseResult| {
@@ -150,11 +239,29 @@ fn main() {
         "periods with the target seen by no, one, both sides: {:?}",
         t.views
     );
+    println!(
+        "mean target intensity of the readings that saw it: {:.3}",
+        t.intensity.0 / t.intensity.1.max(1) as f64
+    );
     let g = t.given;
     println!(
         "reward given: target in view {:+.2} / {:+.2}, out of view {:+.2} / {:+.2} (positive / negative)",
         g[0][0], g[0][1], g[1][0], g[1][1]
     );
+    for (b, label) in t
+        .bins
+        .iter()
+        .zip(["0-50 ms", "50-200 ms", "0.2-0.5 s", "0.5-1 s", "> 1 s"])
+    {
+        let n = b[3].max(1.0);
+        println!(
+            "in view {label}: {} periods, sum DA x e {:+.3}, mean DA {:+.4}, mean e {:+.3}",
+            b[3],
+            b[0],
+            b[1] / n,
+            b[2] / n
+        );
+    }
     let mut ri = t.reach_intensity.clone();
     ri.sort_by(f32::total_cmp);
     if !ri.is_empty() {
@@ -192,5 +299,14 @@ fn main() {
             .map(|(a, b, v)| format!("{a}>{b} {v:.2}"))
             .collect();
         println!("weights: {}", s.join(", "));
+        for (row, label) in ["in view", "out of view"].iter().enumerate() {
+            let s: Vec<String> = w
+                .groups
+                .iter()
+                .zip(&t.drift[row])
+                .map(|((a, b, _), d)| format!("{a}>{b} {d:+.2}"))
+                .collect();
+            println!("weight change, target {label}: {}", s.join(", "));
+        }
     }
 }
