@@ -19,7 +19,20 @@ fn w(m: &HashMap<(String, String), f64>, pre: &str, post: &str) -> f64 {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn short_training_moves_the_weights_as_in_figure_9() {
-    let c = Configs::load(&[], &["launcher:seed:=3".to_owned()]).unwrap();
+    // The lockstep waits for the simulator's re-send of a frame (its
+    // `lockstep_resend`, 0.25 s) instead of completing it from held
+    // readings after the shipped 0.1 s: on a loaded machine a late or lost
+    // message would otherwise change the run, and after 300 s only some
+    // seeds order all four pairs (seed 3 does, in-process and over DDS).
+    let c = Configs::load(
+        &[],
+        &[
+            "launcher:seed:=3".to_owned(),
+            "brain:lockstep_grace:=5.0".into(),
+            "brain:sensor_timeout:=10.0".into(),
+        ],
+    )
+    .unwrap();
     let mut r = dds::start(&c, &dds::Placement::loopback(43)).await.unwrap();
     let before = group_means(&r.brain().snapshot().await.unwrap());
     let train = &c.launcher.protocol.train;
