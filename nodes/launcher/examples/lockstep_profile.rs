@@ -10,8 +10,10 @@
 //! ```
 //!
 //! Arguments: the simulated seconds of training (default 100), then
-//! `in-process` for the experiment without DDS. The DDS run uses domain 97
-//! on loopback.
+//! `in-process` for the experiment without DDS, or `whole` for the shipped
+//! experiment in-process (training and testing, as the bench's "whole
+//! shipped experiment"; the seconds are then ignored). The DDS run uses
+//! domain 97 on loopback.
 
 use std::time::Instant;
 
@@ -33,18 +35,27 @@ fn main() -> anyhow::Result<()> {
             .with_context(|| format!("simulated seconds: {a:?} is not a number"))?,
         None => 100.0,
     };
-    let in_process = match args.next().as_deref() {
-        None => false,
-        Some("in-process") => true,
-        Some(other) => bail!("unknown argument {other:?} (expected `in-process`)"),
+    let (in_process, whole) = match args.next().as_deref() {
+        None => (false, false),
+        Some("in-process") => (true, false),
+        Some("whole") => (true, true),
+        Some(other) => bail!("unknown argument {other:?} (expected `in-process` or `whole`)"),
     };
-    let c = training_only(seconds);
+    let c = if whole {
+        // The bench's "whole shipped experiment": training and testing as
+        // shipped, without the raster recording; `seconds` is ignored.
+        snn_nav_config::Configs::load(
+            &[],
+            &["launcher:protocol.record.raster_seconds:=0.0".to_owned()],
+        )?
+    } else {
+        training_only(seconds)
+    };
     let t0 = Instant::now();
     let sim_seconds = if in_process {
         let mut brain = BrainController::new(c.brain.brain.clone(), c.launcher.seed, 0.0)?;
-        run_experiment(&c.setup(), &mut brain, true)?
-            .train
-            .sim_seconds
+        let r = run_experiment(&c.setup(), &mut brain, true)?;
+        r.train.sim_seconds + r.test.sim_seconds
     } else {
         let place = dds::Placement::loopback(97);
         dds::run_dds_blocking(&c, &place, true)?.train.sim_seconds
