@@ -119,6 +119,7 @@ brain:
       plasticity:
         trace_decay_per_ms: 0.99     # factor per 1 ms applied to every STDP trace
         trace_on_spike: set          # set (x = 1, nearest spike, the reference) or add (x += 1)
+        normalization: none          # none (the paper's rule) or zero_sum (dopamine moves a sensory neuron's weight between the motor neurons, never all up or down together; what learning from the reward node needs, see README "Learning without ground truth"; dense engine, slower)
         a_plus: 1.0                  # dimensionless, LTP factor: post spike adds a_plus * x_pre to eligibility
         a_minus: -1.1                # dimensionless, LTD factor: pre spike adds a_minus * x_post to eligibility
         eligibility_decay: 0.95      # factor applied to eligibility after each weight update

@@ -121,6 +121,27 @@ pub enum TraceMode {
     Add,
 }
 
+/// How a weight update shares dopamine's change among the synapses of one
+/// presynaptic neuron.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Normalization {
+    /// Every synapse on its own: `w ← clip(w + rate × DA × e)` (the paper's
+    /// rule, the reference).
+    #[default]
+    None,
+    /// Zero-sum (subtractive heterosynaptic normalisation): each update
+    /// uses `e − ē_i`, where `ē_i` is the mean eligibility of the synapses
+    /// of the same presynaptic neuron in the projection, so that before
+    /// clipping the update leaves each neuron's summed outgoing weight
+    /// unchanged. Dopamine then moves a sensory neuron's weight from one
+    /// motor neuron to another, never all of them up or down together: the
+    /// common part of the eligibility (which a stimulus that comes and goes
+    /// with the reward gives every synapse of its neurons) no longer drives
+    /// them to a bound. Implemented by [`Engine::Dense`](crate::Engine) only.
+    ZeroSum,
+}
+
 /// The canonical DA-STDP constants (paper Table 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -138,6 +159,11 @@ pub struct PlasticityConfig {
     pub eligibility_decay: f64,
     /// Weights are updated every this many ms (at steps t with t % period == 0).
     pub update_period_ms: i64,
+    /// How an update shares the change among a presynaptic neuron's
+    /// synapses. Optional (default [`Normalization::None`]) so that the
+    /// configurations inside state files written before it still load.
+    #[serde(default)]
+    pub normalization: Normalization,
 }
 
 /// Dopamine: `reward(r)` adds r, then the level is clamped to `[min, max]`;
@@ -434,6 +460,7 @@ impl PlasticityConfig {
     pub const TABLE_2: PlasticityConfig = PlasticityConfig {
         trace_decay_per_ms: 0.99,
         trace_on_spike: TraceMode::Set,
+        normalization: Normalization::None,
         a_plus: 1.0,
         a_minus: -1.1,
         eligibility_decay: 0.95,

@@ -51,6 +51,9 @@ pub(crate) struct Rule {
     pub trace_decay: f64,
     /// Whether a spike adds 1 to its trace (`add`) instead of setting it to 1.
     pub trace_add: bool,
+    /// Whether updates are zero-sum per presynaptic neuron
+    /// ([`Normalization::ZeroSum`](crate::Normalization)).
+    pub zero_sum: bool,
 }
 
 impl Rule {
@@ -66,6 +69,7 @@ impl Rule {
             plastic: pc.plastic,
             trace_decay: cfg.plasticity.trace_decay_per_ms,
             trace_add: cfg.plasticity.trace_on_spike == crate::TraceMode::Add,
+            zero_sum: cfg.plasticity.normalization == crate::Normalization::ZeroSum,
         }
     }
 }
@@ -131,6 +135,38 @@ pub(crate) struct DenseEngine {
 }
 
 impl DenseEngine {
+    /// `w ← clip(w + inc × (e − ē_i))` for every synapse of every row i,
+    /// `ē_i` the mean eligibility of row i's synapses (the zero-sum rule).
+    fn update_zero_sum(&mut self, inc: f64) {
+        let r = self.rule;
+        let np = self.n_post;
+        for (i, (w, e)) in self
+            .w
+            .chunks_exact_mut(np)
+            .zip(self.e.chunks_exact(np))
+            .enumerate()
+        {
+            let exists = self.exists.as_ref().map(|m| &m[i * np..(i + 1) * np]);
+            let (sum, count) = match exists {
+                None => (e.iter().sum::<f64>(), np),
+                Some(m) => e
+                    .iter()
+                    .zip(m)
+                    .filter(|(_, x)| **x)
+                    .fold((0.0, 0), |(s, c), (e, _)| (s + e, c + 1)),
+            };
+            if count == 0 {
+                continue;
+            }
+            let mean = sum / count as f64;
+            for (j, (w, &e)) in w.iter_mut().zip(e).enumerate() {
+                if exists.is_none_or(|m| m[j]) {
+                    *w = clip(*w + inc * (e - mean), r.w_min, r.w_max);
+                }
+            }
+        }
+    }
+
     pub(crate) fn new(
         n_pre: usize,
         n_post: usize,
@@ -251,9 +287,13 @@ impl SynapseEngine for DenseEngine {
             return;
         }
         if let Some(inc) = inc {
-            for (k, (w, &e)) in self.w.iter_mut().zip(&self.e).enumerate() {
-                if self.exists.as_ref().is_none_or(|m| m[k]) {
-                    *w = clip(*w + inc * e, r.w_min, r.w_max);
+            if r.zero_sum {
+                self.update_zero_sum(inc);
+            } else {
+                for (k, (w, &e)) in self.w.iter_mut().zip(&self.e).enumerate() {
+                    if self.exists.as_ref().is_none_or(|m| m[k]) {
+                        *w = clip(*w + inc * e, r.w_min, r.w_max);
+                    }
                 }
             }
         }
@@ -431,6 +471,7 @@ mod tests {
             plastic: true,
             trace_decay: 0.99,
             trace_add: false,
+            zero_sum: false,
         }
     }
 
@@ -540,6 +581,7 @@ mod tests {
             plastic: true,
             trace_decay: [0.99, 0.9, 1.0][pick(&mut rng, 3)],
             trace_add: pick(&mut rng, 3) == 0,
+            zero_sum: false,
         };
         let period = [5u64, 1, 3][pick(&mut rng, 3)];
         let exists: Option<Vec<bool>> = if pick(&mut rng, 3) == 0 {

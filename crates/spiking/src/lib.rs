@@ -87,6 +87,11 @@
 //! and statistically afterwards (`tests/engines.rs`). Frozen weights stay
 //! bit-identical in both engines.
 //!
+//! The zero-sum normalisation (`plasticity.normalization: zero_sum`, see
+//! [`Normalization`]) needs every synapse of a row at every update, which
+//! the lazy scheme avoids by construction: only the dense engine implements
+//! it, and [`Network::new`] picks the dense engine for such a network.
+//!
 //! # Noise
 //! [`rng`] documents the generator: 8 interleaved xoshiro256++ lanes and a
 //! vectorised 1024-layer ziggurat (exact tail and wedges, tables built with
@@ -148,8 +153,8 @@ mod simd;
 mod state;
 
 pub use config::{
-    DopamineConfig, IzhikevichParams, NetworkConfig, PlasticityConfig, PopulationConfig,
-    ProjectionConfig, TraceMode,
+    DopamineConfig, IzhikevichParams, NetworkConfig, Normalization, PlasticityConfig,
+    PopulationConfig, ProjectionConfig, TraceMode,
 };
 pub use engine::{Engine, FLUSH_BELOW};
 pub use error::{ConfigError, InputError, StateError};

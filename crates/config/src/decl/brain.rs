@@ -530,6 +530,13 @@ pub(crate) static DECLARATIONS: &[D] = &[
     )
     .constraints("one of: set, add"),
     D::new(
+        "network.plasticity.normalization",
+        T::String,
+        "",
+        "How a weight update shares dopamine's change among one presynaptic neuron's synapses: none (each on its own, the paper's rule) or zero_sum (the neuron's mean eligibility subtracted first, so that dopamine moves its weight between motor neurons instead of raising or lowering all of them; the dense engine, slower)",
+    )
+    .constraints("one of: none, zero_sum"),
+    D::new(
         "network.plasticity.a_plus",
         T::Double,
         "1",

@@ -320,6 +320,8 @@ impl Header {
             1 => Engine::Lazy,
             x => return Err(StateError::Malformed(format!("unknown engine tag {x}"))),
         };
+        super::check_engine(cfg, engine)
+            .map_err(|e| StateError::Malformed(format!("engine {engine:?}: {e}")))?;
         let t = r.u64("time")?;
         let da = r.f64("dopamine")?;
         let d = &cfg.dopamine;

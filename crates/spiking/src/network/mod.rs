@@ -12,7 +12,7 @@ mod step;
 
 use rand::{Rng, SeedableRng};
 
-use crate::config::{IzhikevichParams, NetworkConfig};
+use crate::config::{IzhikevichParams, NetworkConfig, Normalization};
 use crate::engine::{DenseEngine, Engine, Rule, SynapseEngine};
 use crate::lazy::{LazyEngine, padded};
 use crate::observe::{GroupId, GroupInfo, NeuronId, PopulationId, ProjectionId, Raster};
@@ -138,19 +138,40 @@ pub struct Network {
     raster: Raster,
 }
 
+/// Whether `engine` implements `cfg`'s rule.
+pub(crate) fn check_engine(cfg: &NetworkConfig, engine: Engine) -> Result<(), ConfigError> {
+    if engine == Engine::Lazy && cfg.plasticity.normalization != Normalization::None {
+        return Err(ConfigError {
+            field: "plasticity.normalization".into(),
+            message: "zero_sum is implemented by the dense engine only (Network::new picks it)"
+                .into(),
+        });
+    }
+    Ok(())
+}
+
 impl Network {
-    /// A network with the default engine ([`Engine::Lazy`]).
+    /// A network with the default engine ([`Engine::Lazy`]), or the dense
+    /// one when the configuration needs it (a zero-sum
+    /// `plasticity.normalization`, which only the dense engine implements).
     pub fn new(cfg: &NetworkConfig, seed: u64) -> Result<Network, ConfigError> {
-        Self::with_engine(cfg, seed, Engine::default())
+        let engine = match cfg.plasticity.normalization {
+            Normalization::None => Engine::default(),
+            Normalization::ZeroSum => Engine::Dense,
+        };
+        Self::with_engine(cfg, seed, engine)
     }
 
-    /// A network with the given synapse engine.
+    /// A network with the given synapse engine; an error if the engine
+    /// does not implement the configuration (the lazy engine and a
+    /// zero-sum normalisation).
     pub fn with_engine(
         cfg: &NetworkConfig,
         seed: u64,
         engine: Engine,
     ) -> Result<Network, ConfigError> {
         cfg.validate()?;
+        check_engine(cfg, engine)?;
         Ok(Self::build(cfg, seed, engine, None))
     }
 
