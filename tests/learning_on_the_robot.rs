@@ -2,8 +2,9 @@
 //! profile in real time at a `realtime_factor` above 1, its ground-truth
 //! reward moved off the `reward` topic (a real robot has none), the reward
 //! node judging the robot's own sensors, and the brain learning from that
-//! alone with periodic checkpoints, its state saved on shutdown. A second
-//! brain then loads the state frozen and drives the same robot.
+//! alone (with the zero-sum rule) and periodic checkpoints, its state saved
+//! on shutdown. A second brain then loads the state frozen (the state keeps
+//! its rule) and drives the same robot.
 
 mod common;
 
@@ -83,13 +84,15 @@ async fn a_brain_learns_from_the_reward_node_alone_and_a_second_one_loads_it_fro
             .unwrap(),
     );
 
-    // The learner, from scratch.
+    // The learner, from scratch, with the rule the README gives for
+    // learning from the reward node.
     let learner_p = snn_nav_config::load::<BrainParams>(
         "/",
         "brain",
         &[],
         &params(&[
             "phase:=train".into(),
+            "network.plasticity.normalization:=zero_sum".into(),
             format!("state_file:={}", state.display()),
             format!("checkpoint.dir:={}", checkpoints.display()),
             "checkpoint.interval:=10.0".into(),
@@ -148,6 +151,10 @@ async fn a_brain_learns_from_the_reward_node_alone_and_a_second_one_loads_it_fro
     let loaded = group_means(&tester_h.snapshot().await.unwrap());
     let saved = snn_nav_brain_node::state::load_state(&state, &learner_p).unwrap();
     assert_eq!(loaded, group_means(&saved));
+    assert_eq!(
+        saved.config().plasticity.normalization,
+        snn_nav_spiking::Normalization::ZeroSum
+    );
     let from = cmds.lock().unwrap().len();
     let episodes_from = episodes.lock().unwrap().len();
     tokio::time::sleep(Duration::from_secs_f64(40.0 / FACTOR)).await;

@@ -142,6 +142,16 @@ pub enum Normalization {
     ZeroSum,
 }
 
+impl Normalization {
+    /// The name a configuration file gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Normalization::None => "none",
+            Normalization::ZeroSum => "zero_sum",
+        }
+    }
+}
+
 /// The canonical DA-STDP constants (paper Table 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

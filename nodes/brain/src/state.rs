@@ -62,7 +62,23 @@ fn decode_network(
     payload: &[u8],
     cfg: &NetworkConfig,
 ) -> Result<Network, BrainNodeError> {
-    Network::decode_matching(payload, cfg).map_err(|e| BrainNodeError::state(path, e))
+    let net = Network::decode_matching(payload, cfg).map_err(|e| BrainNodeError::state(path, e))?;
+    // The state keeps the rule it learnt with; say so when the parameters
+    // ask for another (fine-tuning a state with `normalization:=zero_sum`
+    // does not switch it on).
+    let (had, asked) = (
+        net.config().plasticity.normalization,
+        cfg.plasticity.normalization,
+    );
+    if had != asked {
+        warn!(
+            path = %path.display(),
+            "the state's network learns with network.plasticity.normalization {}, the parameters say {}: the state's rule is kept",
+            had.name(),
+            asked.name()
+        );
+    }
+    Ok(net)
 }
 
 /// Saves the brain's network to a sealed state file, atomically, with the
