@@ -48,6 +48,82 @@ struct Tally {
 }
 
 impl Tally {
+    /// What the reward node's rule and the readings say of a training
+    /// period, before the brain acts on it; returns the period's row of
+    /// [`Tally::drift`] (0: the target in view, 1: not).
+    fn tally_readings(&mut self, input: &SensorInput, reward: f32, target_reached: bool) -> usize {
+        let view = SensorView {
+            range: input.range,
+            colour: input.colour.map(|c| [c.r, c.g, c.b, c.a]),
+            intensity: input.colour.map(|c| c.intensity),
+        };
+        let v = self.judge.judge(&view);
+        if v.cause != Cause::None {
+            match self.causes.iter_mut().find(|(c, _, _)| *c == v.cause) {
+                Some(e) => {
+                    e.1 += 1;
+                    e.2 += v.value;
+                }
+                None => self.causes.push((v.cause, 1, v.value)),
+            }
+        }
+        let seen = self.seen(input);
+        for i in seen.into_iter().filter(|&i| i > 0.0) {
+            self.intensity.0 += f64::from(i);
+            self.intensity.1 += 1;
+        }
+        self.views[usize::from(seen[0] > 0.0) + usize::from(seen[1] > 0.0)] += 1;
+        let row = usize::from(seen[0] <= 0.0 && seen[1] <= 0.0);
+        let col = usize::from(reward < 0.0);
+        self.given[row][col] += f64::from(reward);
+        self.recent.push_back(seen);
+        if self.recent.len() > 100 {
+            self.recent.pop_front();
+        }
+        if target_reached {
+            self.reach_intensity.push(seen[0].min(seen[1]));
+            let m = self
+                .recent
+                .iter()
+                .map(|s| s[0].min(s[1]))
+                .fold(0.0, f32::max);
+            let sum = self.recent.iter().map(|s| s[0] + s[1]).fold(0.0, f32::max);
+            self.reach_recent.push((m, sum));
+        }
+        row
+    }
+
+    /// What the brain's step of that period did to the weights, and the
+    /// dopamine and target eligibility it left, under the period's `row`.
+    fn tally_learning(&mut self, row: usize) {
+        let now = self.inner.group_weights();
+        if let (Some(before), Some(now)) = (&self.last, &now) {
+            let d = &mut self.drift[row];
+            d.resize(now.len(), 0.0);
+            for (k, (b, n)) in before.iter().zip(now).enumerate() {
+                d[k] += n.2 - b.2;
+            }
+        }
+        self.last = now;
+        self.in_view = if row == 0 { self.in_view + 1 } else { 0 };
+        if self.in_view > 0 {
+            let m = self.target_eligibility();
+            let da = self.inner.brain().network().dopamine();
+            let bin = match self.in_view {
+                1..=5 => 0,
+                6..=20 => 1,
+                21..=50 => 2,
+                51..=100 => 3,
+                _ => 4,
+            };
+            let b = &mut self.bins[bin];
+            b[0] += da * m;
+            b[1] += da;
+            b[2] += m;
+            b[3] += 1.0;
+        }
+    }
+
     /// The mean eligibility of the synapses from the two target groups
     /// (every projection out of them).
     fn target_eligibility(&self) -> f64 {
@@ -109,76 +185,12 @@ impl Controller for Tally {
         reward: f32,
         target_reached: bool,
     ) -> Result<Action, ExperimentError> {
-        if self.training {
-            let view = SensorView {
-                range: input.range,
-                colour: input.colour.map(|c| [c.r, c.g, c.b, c.a]),
-                intensity: input.colour.map(|c| c.intensity),
-            };
-            let v = self.judge.judge(&view);
-            if v.cause != Cause::None {
-                match self.causes.iter_mut().find(|(c, _, _)| *c == v.cause) {
-                    Some(e) => {
-                        e.1 += 1;
-                        e.2 += v.value;
-                    }
-                    None => self.causes.push((v.cause, 1, v.value)),
-                }
-            }
-            let seen = self.seen(input);
-            for i in seen.into_iter().filter(|&i| i > 0.0) {
-                self.intensity.0 += f64::from(i);
-                self.intensity.1 += 1;
-            }
-            self.views[usize::from(seen[0] > 0.0) + usize::from(seen[1] > 0.0)] += 1;
-            let row = usize::from(seen[0] <= 0.0 && seen[1] <= 0.0);
-            let col = usize::from(reward < 0.0);
-            self.given[row][col] += f64::from(reward);
-            self.recent.push_back(seen);
-            if self.recent.len() > 100 {
-                self.recent.pop_front();
-            }
-            if target_reached {
-                self.reach_intensity.push(seen[0].min(seen[1]));
-                let m = self
-                    .recent
-                    .iter()
-                    .map(|s| s[0].min(s[1]))
-                    .fold(0.0, f32::max);
-                let sum = self.recent.iter().map(|s| s[0] + s[1]).fold(0.0, f32::max);
-                self.reach_recent.push((m, sum));
-            }
-        }
+        let row = self
+            .training
+            .then(|| self.tally_readings(input, reward, target_reached));
         let action = self.inner.act(input, reward, target_reached)?;
-        if self.training {
-            let seen = self.seen(input);
-            let row = usize::from(seen[0] <= 0.0 && seen[1] <= 0.0);
-            let now = self.inner.group_weights();
-            if let (Some(before), Some(now)) = (&self.last, &now) {
-                let d = &mut self.drift[row];
-                d.resize(now.len(), 0.0);
-                for (k, (b, n)) in before.iter().zip(now).enumerate() {
-                    d[k] += n.2 - b.2;
-                }
-            }
-            self.last = now;
-            self.in_view = if row == 0 { self.in_view + 1 } else { 0 };
-            if self.in_view > 0 {
-                let m = self.target_eligibility();
-                let da = self.inner.brain().network().dopamine();
-                let bin = match self.in_view {
-                    1..=5 => 0,
-                    6..=20 => 1,
-                    21..=50 => 2,
-                    51..=100 => 3,
-                    _ => 4,
-                };
-                let b = &mut self.bins[bin];
-                b[0] += da * m;
-                b[1] += da;
-                b[2] += m;
-                b[3] += 1.0;
-            }
+        if let Some(row) = row {
+            self.tally_learning(row);
         }
         Ok(action)
     }
