@@ -138,9 +138,15 @@ pub struct Network {
     raster: Raster,
 }
 
+/// Whether `cfg`'s rule needs the dense engine (a zero-sum normalisation,
+/// which the lazy engine does not implement).
+fn needs_dense(cfg: &NetworkConfig) -> bool {
+    cfg.plasticity.normalization != Normalization::None
+}
+
 /// Whether `engine` implements `cfg`'s rule.
 pub(crate) fn check_engine(cfg: &NetworkConfig, engine: Engine) -> Result<(), ConfigError> {
-    if engine == Engine::Lazy && cfg.plasticity.normalization != Normalization::None {
+    if engine == Engine::Lazy && needs_dense(cfg) {
         return Err(ConfigError {
             field: "plasticity.normalization".into(),
             message: "zero_sum is implemented by the dense engine only (Network::new picks it)"
@@ -155,9 +161,10 @@ impl Network {
     /// one when the configuration needs it (a zero-sum
     /// `plasticity.normalization`, which only the dense engine implements).
     pub fn new(cfg: &NetworkConfig, seed: u64) -> Result<Network, ConfigError> {
-        let engine = match cfg.plasticity.normalization {
-            Normalization::None => Engine::default(),
-            Normalization::ZeroSum => Engine::Dense,
+        let engine = if needs_dense(cfg) {
+            Engine::Dense
+        } else {
+            Engine::default()
         };
         Self::with_engine(cfg, seed, engine)
     }
