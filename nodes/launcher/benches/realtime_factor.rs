@@ -15,7 +15,7 @@ mod common;
 
 use std::time::Instant;
 
-use common::{median, training_only};
+use common::{median, training_only, whole_shipped};
 use snn_nav_config::Configs;
 use snn_nav_experiment::{BrainController, run_experiment};
 use snn_nav_launcher::dds;
@@ -39,11 +39,7 @@ fn main() {
             .collect()
     };
     let local = in_process(&c);
-    let whole = Configs::load(
-        &[],
-        &["launcher:protocol.record.raster_seconds:=0.0".to_owned()],
-    )
-    .expect("shipped configs");
+    let whole = whole_shipped();
     let local_whole = in_process(&whole);
     // As `snn-nav run` runs it (`launcher.dds.single_core`), then without
     // the one-CPU pinning, for comparison; each run on a domain of its own.

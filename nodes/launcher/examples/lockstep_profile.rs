@@ -25,7 +25,7 @@ use snn_nav_launcher::dds;
 #[path = "../benches/common/mod.rs"]
 #[allow(dead_code)]
 mod common;
-use common::training_only;
+use common::{training_only, whole_shipped};
 
 fn main() -> anyhow::Result<()> {
     let mut args = std::env::args().skip(1);
@@ -42,12 +42,7 @@ fn main() -> anyhow::Result<()> {
         Some(other) => bail!("unknown argument {other:?} (expected `in-process` or `whole`)"),
     };
     let c = if whole {
-        // The bench's "whole shipped experiment": training and testing as
-        // shipped, without the raster recording; `seconds` is ignored.
-        snn_nav_config::Configs::load(
-            &[],
-            &["launcher:protocol.record.raster_seconds:=0.0".to_owned()],
-        )?
+        whole_shipped()
     } else {
         training_only(seconds)
     };

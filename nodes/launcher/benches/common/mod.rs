@@ -1,5 +1,5 @@
 //! What the launcher's benchmarks share: the shipped configs trimmed to a
-//! training phase, and the median of repeated measurements.
+//! training phase or whole, and the median of repeated measurements.
 
 use snn_nav_config::Configs;
 
@@ -12,6 +12,19 @@ pub fn training_only(sim_s: f64) -> Configs {
         "launcher:protocol.record.raster_seconds:=0.0".to_owned(),
     ];
     Configs::load(&[], &overrides).expect("shipped configs")
+}
+
+/// The shipped configs as they are (training and testing), without the
+/// raster recording: the bench's "whole shipped experiment".
+// Each bench compiles this module on its own; only realtime_factor (and
+// examples/lockstep_profile) use this one.
+#[allow(dead_code)]
+pub fn whole_shipped() -> Configs {
+    Configs::load(
+        &[],
+        &["launcher:protocol.record.raster_seconds:=0.0".to_owned()],
+    )
+    .expect("shipped configs")
 }
 
 /// (median, min, max) of the measurements.
